@@ -1,0 +1,43 @@
+# ASV Inspect: autonomy stack for aerial service vehicles (Cacace et al.).
+# One library target per module (asv_<module>), the `asv` binary in app/.
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because VTK's CMake export (pulled in by PCL) needs MPI::MPI_C.
+project(asv_inspect VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ASV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ASV_BUILD_TESTS "Build the unit and integration tests" ON)
+option(ASV_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(AsvDependencies)
+include(AsvModule)
+
+if(ASV_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+# Modules in dependency order (ARCHITECTURE.md). A module links only to the
+# modules to its left, so a wrong include fails to compile.
+set(ASV_MODULES core render datasets vision mapping planning sim executive)
+foreach(m ${ASV_MODULES})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
+    add_subdirectory(${m})
+  endif()
+endforeach()
+add_subdirectory(scenarios)
+add_subdirectory(app)
+if(ASV_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+  add_subdirectory(tests)
+endif()
+if(ASV_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

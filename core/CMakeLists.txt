@@ -1,0 +1,1 @@
+asv_module(core DEPS Eigen3::Eigen yaml-cpp fmt::fmt spdlog::spdlog)

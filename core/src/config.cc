@@ -1,0 +1,234 @@
+#include "asv/core/config.h"
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "asv/core/io.h"
+
+namespace asv {
+
+namespace internal {
+struct ConfigState {
+  std::string name;
+  YAML::Node root;
+  Status first_error;
+  struct MapInfo {
+    std::shared_ptr<YAML::Node> node;
+    std::set<std::string> read;
+  };
+  std::map<std::string, MapInfo> maps;  // by dotted path
+
+  void Record(int line, const std::string& key_path, const std::string& msg) {
+    if (!first_error.ok()) return;
+    first_error = Status::InvalidInput(
+        line > 0 ? fmt::format("{}:{}: key '{}': {}", name, line, key_path, msg)
+                 : fmt::format("{}: key '{}': {}", name, key_path, msg));
+  }
+};
+}  // namespace internal
+
+namespace {
+int LineOf(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+std::string Join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+template <typename T>
+bool Convert(const YAML::Node& n, T* out, std::string* why);
+
+template <>
+bool Convert(const YAML::Node& n, double* out, std::string* why) {
+  double v;
+  if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) {
+    *why = "expected a number";
+    return false;
+  }
+  if (!std::isfinite(v)) {
+    *why = "expected a finite number";
+    return false;
+  }
+  *out = v;
+  return true;
+}
+template <>
+bool Convert(const YAML::Node& n, int* out, std::string* why) {
+  int v;
+  if (!n.IsScalar() || !YAML::convert<int>::decode(n, v)) {
+    *why = "expected an integer";
+    return false;
+  }
+  *out = v;
+  return true;
+}
+template <>
+bool Convert(const YAML::Node& n, bool* out, std::string* why) {
+  bool v;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
+    *why = "expected true or false";
+    return false;
+  }
+  *out = v;
+  return true;
+}
+template <>
+bool Convert(const YAML::Node& n, std::string* out, std::string* why) {
+  if (!n.IsScalar()) {
+    *why = "expected a string";
+    return false;
+  }
+  *out = n.Scalar();
+  return true;
+}
+template <>
+bool Convert(const YAML::Node& n, std::vector<double>* out, std::string* why) {
+  if (!n.IsSequence()) {
+    *why = "expected a list of numbers";
+    return false;
+  }
+  std::vector<double> v;
+  for (const auto& item : n) {
+    double d;
+    if (!Convert(item, &d, why)) {
+      *why = "expected a list of finite numbers";
+      return false;
+    }
+    v.push_back(d);
+  }
+  *out = std::move(v);
+  return true;
+}
+template <>
+bool Convert(const YAML::Node& n, Eigen::Vector3d* out, std::string* why) {
+  std::vector<double> v;
+  if (!Convert(n, &v, why) || v.size() != 3) {
+    *why = "expected a list of three numbers [x, y, z]";
+    return false;
+  }
+  *out = Eigen::Vector3d(v[0], v[1], v[2]);
+  return true;
+}
+}  // namespace
+
+Result<ConfigDocument> ConfigDocument::Parse(const std::string& text, const std::string& name) {
+  auto state = std::make_shared<internal::ConfigState>();
+  state->name = name;
+  try {
+    state->root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    return Status::InvalidInput(fmt::format("{}:{}: malformed YAML: {}", name, e.mark.line + 1, e.msg));
+  }
+  if (!state->root.IsMap()) {
+    return Status::InvalidInput(fmt::format("{}: expected a YAML map at the top level", name));
+  }
+  return ConfigDocument(state);
+}
+
+Result<ConfigDocument> ConfigDocument::Load(const std::filesystem::path& path) {
+  auto text = ReadFile(path);
+  if (!text.ok()) return text.status();
+  return Parse(*text, path.string());
+}
+
+ConfigReader ConfigDocument::Root() const {
+  return ConfigReader(state_, std::make_shared<YAML::Node>(state_->root), "");
+}
+
+const std::string& ConfigDocument::name() const { return state_->name; }
+
+Status ConfigDocument::Finish() const {
+  if (!state_->first_error.ok()) return state_->first_error;
+  for (const auto& [path, info] : state_->maps) {
+    for (const auto& kv : *info.node) {
+      const std::string key = kv.first.Scalar();
+      if (!info.read.count(key)) {
+        return Status::InvalidInput(fmt::format("{}:{}: unknown key '{}'", state_->name,
+                                                LineOf(kv.first), Join(path, key)));
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+ConfigReader::ConfigReader(std::shared_ptr<internal::ConfigState> s, std::shared_ptr<YAML::Node> node,
+                           std::string path)
+    : state_(std::move(s)), node_(std::move(node)), path_(std::move(path)) {
+  if (node_->IsMap()) {
+    auto& info = state_->maps[path_];
+    if (!info.node) info.node = node_;
+  }
+}
+
+bool ConfigReader::Has(const std::string& key) const {
+  return node_->IsMap() && (*node_)[key].IsDefined() && !(*node_)[key].IsNull();
+}
+
+int ConfigReader::line() const { return LineOf(*node_); }
+
+void ConfigReader::Error(const std::string& key, const std::string& message) {
+  int line = LineOf(*node_);
+  if (node_->IsMap() && (*node_)[key].IsDefined()) line = LineOf((*node_)[key]);
+  state_->Record(line, Join(path_, key), message);
+}
+
+template <typename T>
+void ConfigReader::Get(const std::string& key, T* out, bool required) {
+  if (node_->IsMap()) state_->maps[path_].read.insert(key);
+  if (!Has(key)) {
+    if (required) state_->Record(LineOf(*node_), Join(path_, key), "missing required key");
+    return;
+  }
+  const YAML::Node n = (*node_)[key];
+  std::string why;
+  if (!Convert(n, out, &why)) state_->Record(LineOf(n), Join(path_, key), why);
+}
+
+void ConfigReader::Required(const std::string& k, double* o) { Get(k, o, true); }
+void ConfigReader::Required(const std::string& k, int* o) { Get(k, o, true); }
+void ConfigReader::Required(const std::string& k, bool* o) { Get(k, o, true); }
+void ConfigReader::Required(const std::string& k, std::string* o) { Get(k, o, true); }
+void ConfigReader::Required(const std::string& k, Eigen::Vector3d* o) { Get(k, o, true); }
+void ConfigReader::Required(const std::string& k, std::vector<double>* o) { Get(k, o, true); }
+void ConfigReader::Optional(const std::string& k, double* o) { Get(k, o, false); }
+void ConfigReader::Optional(const std::string& k, int* o) { Get(k, o, false); }
+void ConfigReader::Optional(const std::string& k, bool* o) { Get(k, o, false); }
+void ConfigReader::Optional(const std::string& k, std::string* o) { Get(k, o, false); }
+void ConfigReader::Optional(const std::string& k, Eigen::Vector3d* o) { Get(k, o, false); }
+void ConfigReader::Optional(const std::string& k, std::vector<double>* o) { Get(k, o, false); }
+
+ConfigReader ConfigReader::Child(const std::string& key) {
+  if (node_->IsMap()) state_->maps[path_].read.insert(key);
+  if (!Has(key)) return ConfigReader(state_, std::make_shared<YAML::Node>(YAML::NodeType::Map), Join(path_, key));
+  YAML::Node n = (*node_)[key];
+  if (!n.IsMap()) {
+    state_->Record(LineOf(n), Join(path_, key), "expected a map");
+    return ConfigReader(state_, std::make_shared<YAML::Node>(YAML::NodeType::Map), Join(path_, key));
+  }
+  return ConfigReader(state_, std::make_shared<YAML::Node>(n), Join(path_, key));
+}
+
+std::vector<ConfigReader> ConfigReader::Sequence(const std::string& key) {
+  std::vector<ConfigReader> out;
+  if (node_->IsMap()) state_->maps[path_].read.insert(key);
+  if (!Has(key)) return out;
+  YAML::Node n = (*node_)[key];
+  if (!n.IsSequence()) {
+    state_->Record(LineOf(n), Join(path_, key), "expected a list");
+    return out;
+  }
+  for (size_t i = 0; i < n.size(); ++i) {
+    YAML::Node item = n[i];
+    const std::string p = fmt::format("{}[{}]", Join(path_, key), i);
+    if (!item.IsMap()) {
+      state_->Record(LineOf(item), p, "expected a map");
+      continue;
+    }
+    out.push_back(ConfigReader(state_, std::make_shared<YAML::Node>(item), p));
+  }
+  return out;
+}
+
+}  // namespace asv
