@@ -11,6 +11,15 @@ int ReportStatus(const std::string& command, const Status& status) {
   return status.ExitCode();
 }
 
+CLI::App* FindOrAddSubcommand(CLI::App& parent, const std::string& name, const std::string& help) {
+  for (CLI::App* sub : parent.get_subcommands({})) {
+    if (sub->get_name() == name) return sub;
+  }
+  CLI::App* sub = parent.add_subcommand(name, help);
+  sub->require_subcommand(1);
+  return sub;
+}
+
 void AddScenariosCommand(CLI::App& root, CommandTable& table) {
   CLI::App* sub = root.add_subcommand("scenarios", "List the embedded scenarios");
   table.Add(sub, [] {

@@ -25,6 +25,11 @@ struct CommandTable {
 // Prints the status to stderr ("asv <command>: <message>") and returns its exit code.
 int ReportStatus(const std::string& command, const Status& status);
 
-void AddScenariosCommand(CLI::App& root, CommandTable& table);
+// Registers every command (generated from the cmd_*.cc file names).
+void AddAllCommands(CLI::App& root, CommandTable& table);
+
+// Returns the subcommand `name` of `parent`, creating it when absent; for
+// command groups shared by several files (`asv eval ...`, `asv bench ...`).
+CLI::App* FindOrAddSubcommand(CLI::App& parent, const std::string& name, const std::string& help);
 
 }  // namespace asv::app

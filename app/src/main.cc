@@ -9,9 +9,7 @@ int main(int argc, char** argv) {
   CLI::App root{"ASV Inspect: autonomy for aerial service vehicles that inspect plants"};
   root.require_subcommand(1);
   asv::app::CommandTable table;
-  // One line per command; keep in the order of the command-line contract.
-  asv::app::AddScenariosCommand(root, table);
-  // (commands register here)
+  asv::app::AddAllCommands(root, table);
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
