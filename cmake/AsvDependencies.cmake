@@ -21,3 +21,16 @@ endif()
 if(ASV_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+
+# OMPL and PCL export variables rather than targets: wrap them once, as SYSTEM
+# includes so their headers' warnings do not fail the -Werror build.
+add_library(asv_ompl INTERFACE)
+target_include_directories(asv_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(asv_ompl INTERFACE ${OMPL_LIBRARIES})
+add_library(asv_pcl INTERFACE)
+target_include_directories(asv_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
+target_link_libraries(asv_pcl INTERFACE ${PCL_LIBRARIES})
+target_compile_definitions(asv_pcl INTERFACE ${PCL_DEFINITIONS})
+add_library(asv_octomap INTERFACE)
+target_include_directories(asv_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(asv_octomap INTERFACE ${OCTOMAP_LIBRARIES})

@@ -26,12 +26,19 @@ function(asv_module name)
       list(APPEND _srcs ${f})
     endif()
   endforeach()
-  add_library(asv_${name} ${_srcs})
-  target_include_directories(asv_${name}
-    PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(asv_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
-  asv_apply_flags(asv_${name})
+  if(NOT _srcs)
+    # A module whose sources have not landed yet: headers and dependencies only.
+    add_library(asv_${name} INTERFACE)
+    target_include_directories(asv_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(asv_${name} INTERFACE ${ARG_DEPS} ${ARG_PRIVATE_DEPS})
+  else()
+    add_library(asv_${name} ${_srcs})
+    target_include_directories(asv_${name}
+      PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    target_link_libraries(asv_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+    asv_apply_flags(asv_${name})
+  endif()
   if(ASV_BUILD_TESTS AND _tests)
     add_executable(asv_${name}_tests ${_tests})
     target_include_directories(asv_${name}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

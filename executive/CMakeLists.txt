@@ -1,0 +1,1 @@
+asv_module(executive DEPS asv_planning)

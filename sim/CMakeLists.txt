@@ -1,0 +1,1 @@
+asv_module(sim DEPS asv_render)
