@@ -1,0 +1,38 @@
+// Line-oriented text parsing shared by the dataset readers. Every error names the
+// file and the 1-based line ("<file>:<line>: <problem>").
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "asv/core/status.h"
+
+namespace asv::datasets::internal {
+
+struct TextLine {
+  int number = 0;         // 1-based line number in the file
+  std::string_view text;  // without the line ending, trimmed
+};
+
+// Splits `content` into trimmed lines, dropping empty ones and, when
+// `comment_char` is not '\0', lines whose first character is it.
+std::vector<TextLine> SplitLines(std::string_view content, char comment_char);
+
+// Splits on `sep` (',' for csv) or, when sep is ' ', on any run of blanks and tabs.
+// Fields are trimmed.
+std::vector<std::string_view> SplitFields(std::string_view line, char sep);
+
+bool ParseDouble(std::string_view s, double* out);  // whole field, finite only
+bool ParseInt64(std::string_view s, std::int64_t* out);
+
+// "<file>:<line>: <message>" as an InvalidInput status.
+Status LineError(const std::filesystem::path& file, int line, const std::string& message);
+
+// Parses `fields` as doubles into out (size fields.size()); error names the column.
+Status ParseDoubles(const std::filesystem::path& file, int line,
+                    const std::vector<std::string_view>& fields, std::vector<double>* out);
+
+}  // namespace asv::datasets::internal
