@@ -1,0 +1,172 @@
+#include "asv/datasets/trajectory.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "asv/core/io.h"
+#include "asv/datasets/euroc.h"
+#include "text_util.h"
+
+namespace asv::datasets {
+
+namespace fs = std::filesystem;
+using internal::LineError;
+using internal::ParseDoubles;
+using internal::SplitFields;
+using internal::SplitLines;
+
+double Trajectory::PathLengthM() const {
+  double len = 0.0;
+  for (std::size_t i = 1; i < T_W_B.size(); ++i) {
+    len += (T_W_B[i].translation() - T_W_B[i - 1].translation()).norm();
+  }
+  return len;
+}
+
+Result<TrajectoryFormat> ParseTrajectoryFormat(const std::string& name) {
+  if (name == "tum") return TrajectoryFormat::kTum;
+  if (name == "kitti") return TrajectoryFormat::kKitti;
+  if (name == "euroc") return TrajectoryFormat::kEuroc;
+  return Status::InvalidInput(fmt::format("unknown trajectory format '{}' (expected tum, kitti or euroc)", name));
+}
+
+const char* TrajectoryFormatName(TrajectoryFormat f) {
+  switch (f) {
+    case TrajectoryFormat::kTum:
+      return "tum";
+    case TrajectoryFormat::kKitti:
+      return "kitti";
+    case TrajectoryFormat::kEuroc:
+      return "euroc";
+  }
+  return "?";
+}
+
+namespace {
+
+Result<std::string> ReadText(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return Status::NotFound(fmt::format("{}: file not found", path.string()));
+  return ReadFile(path);
+}
+
+Status EmptyError(const fs::path& path) {
+  return Status::InvalidInput(fmt::format("{}: no poses in the file", path.string()));
+}
+
+// Quaternions in text files are printed with a few digits; more than 1e-3 off
+// unit norm is not rounding but a wrong column or a corrupt line.
+constexpr double kQuatNormTolerance = 1e-3;
+
+std::string Num(double v) { return fmt::format("{}", v); }
+
+}  // namespace
+
+Result<Trajectory> ReadTumTrajectory(const fs::path& path) {
+  auto text = ReadText(path);
+  if (!text.ok()) return text.status();
+  Trajectory traj;
+  std::vector<double> v;
+  for (const auto& line : SplitLines(*text, '#')) {
+    const auto f = SplitFields(line.text, ' ');
+    if (f.size() != 8) {
+      return LineError(path, line.number,
+                       fmt::format("expected 8 values 't x y z qx qy qz qw', got {}", f.size()));
+    }
+    ASV_RETURN_IF_ERROR(ParseDoubles(path, line.number, f, &v));
+    const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
+    if (std::abs(q.norm() - 1.0) > kQuatNormTolerance) {
+      return LineError(path, line.number, fmt::format("quaternion norm {} is not 1", q.norm()));
+    }
+    if (!traj.empty() && !(v[0] > traj.t_s.back())) {
+      return LineError(path, line.number, "time stamps must increase");
+    }
+    traj.Add(v[0], MakeTransform(q, Eigen::Vector3d(v[1], v[2], v[3])));
+  }
+  if (traj.empty()) return EmptyError(path);
+  return traj;
+}
+
+std::string FormatTumTrajectory(const Trajectory& traj) {
+  std::string s = "# t x y z qx qy qz qw\n";
+  for (std::size_t i = 0; i < traj.size(); ++i) {
+    const Eigen::Vector3d p = traj.T_W_B[i].translation();
+    Eigen::Quaterniond q(traj.T_W_B[i].linear());
+    q.normalize();
+    s += fmt::format("{} {} {} {} {} {} {} {}\n", Num(traj.t_s[i]), Num(p.x()), Num(p.y()), Num(p.z()),
+                     Num(q.x()), Num(q.y()), Num(q.z()), Num(q.w()));
+  }
+  return s;
+}
+
+Status WriteTumTrajectory(const fs::path& path, const Trajectory& traj) {
+  return WriteFileAtomic(path, FormatTumTrajectory(traj));
+}
+
+Result<Trajectory> ReadKittiPoses(const fs::path& path) {
+  auto text = ReadText(path);
+  if (!text.ok()) return text.status();
+  Trajectory traj;
+  traj.has_timestamps = false;
+  std::vector<double> v;
+  for (const auto& line : SplitLines(*text, '#')) {
+    const auto f = SplitFields(line.text, ' ');
+    if (f.size() != 12) {
+      return LineError(path, line.number,
+                       fmt::format("expected 12 values (3 x 4 pose matrix, row-major), got {}", f.size()));
+    }
+    ASV_RETURN_IF_ERROR(ParseDoubles(path, line.number, f, &v));
+    Transform T = Transform::Identity();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) T.matrix()(r, c) = v[4 * r + c];
+    // 9 printed digits give R^T R = I to ~1e-8; 1e-4 catches corrupt lines only.
+    if (!IsValidTransform(T, 1e-4) || T.linear().determinant() < 0) {
+      return LineError(path, line.number, "the 3 x 3 part is not a rotation matrix");
+    }
+    traj.Add(static_cast<double>(traj.size()), T);
+  }
+  if (traj.empty()) return EmptyError(path);
+  return traj;
+}
+
+std::string FormatKittiPoses(const Trajectory& traj) {
+  std::string s;
+  for (const Transform& T : traj.T_W_B) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) s += fmt::format("{}{}", (r || c) ? " " : "", Num(T.matrix()(r, c)));
+    s += "\n";
+  }
+  return s;
+}
+
+Status WriteKittiPoses(const fs::path& path, const Trajectory& traj) {
+  return WriteFileAtomic(path, FormatKittiPoses(traj));
+}
+
+Trajectory TrajectoryFromPoses(const std::vector<PoseStamped>& poses) {
+  Trajectory traj;
+  for (const auto& p : poses) traj.Add(NsToSeconds(p.t_ns), p.T_W_B);
+  return traj;
+}
+
+Result<Trajectory> ReadEurocTrajectory(const fs::path& csv) {
+  auto poses = ReadEurocGroundTruth(csv);
+  if (!poses.ok()) return poses.status();
+  if (poses->empty()) return EmptyError(csv);
+  return TrajectoryFromPoses(*poses);
+}
+
+Result<Trajectory> ReadTrajectory(const fs::path& path, TrajectoryFormat format) {
+  switch (format) {
+    case TrajectoryFormat::kTum:
+      return ReadTumTrajectory(path);
+    case TrajectoryFormat::kKitti:
+      return ReadKittiPoses(path);
+    case TrajectoryFormat::kEuroc:
+      return ReadEurocTrajectory(path);
+  }
+  return Status::InvalidInput("unknown trajectory format");
+}
+
+}  // namespace asv::datasets
