@@ -70,7 +70,8 @@ struct VoxelGridOptions {
   // cleared by that call's rays (as OctoMap's insertPointCloud).
   bool ray_clearing = true;
   // Points farther than this from the origin are skipped (no endpoint, no ray).
-  // At most 10.2 m (the last camera position is stored in 10 bits per axis).
+  // The last camera position is stored in 10 bits per axis relative to the cube
+  // centre, in steps of max(2 cm, (max_range_m + resolution_m) / 511).
   double max_range_m = 10.0;
   // Hovering guard: a point counts as a new inlier only when the camera origin is
   // farther than this from the cube's last camera position (the first point
@@ -128,6 +129,8 @@ class VoxelGrid {
   // Sets the state of the cube containing p_W (prior maps, oracle perception).
   // kObstacle raises the inlier count to the threshold; kFree / kUnknown reset it to 0.
   void SetState(const Eigen::Vector3d& p_W, CellState s);
+  // SetState for many cubes with one distance-field update (much faster than a loop).
+  void SetStates(const std::vector<Eigen::Vector3d>& points_W, CellState s);
   // The cube of target_W becomes kTarget; every cube crossed by the optical ray
   // from each viewpoint to the target (excluding the target cube) becomes kIgnored.
   void MarkTarget(const Eigen::Vector3d& target_W, const std::vector<Eigen::Vector3d>& viewpoints_W);

@@ -1,0 +1,727 @@
+// The inlier-count voxel grid (paper section 1.3): packed cubes in hashed 8^3
+// bricks, endpoint grouping and 3D DDA ray clearing, and an incrementally
+// maintained nearest-obstacle field. See voxel_grid.h for the semantics.
+#include "asv/mapping/voxel_grid.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "asv/core/check.h"
+
+namespace asv::mapping {
+
+const char* CellStateName(CellState s) {
+  switch (s) {
+    case CellState::kUnknown: return "unknown";
+    case CellState::kFree: return "free";
+    case CellState::kOccupied: return "occupied";
+    case CellState::kObstacle: return "obstacle";
+    case CellState::kTarget: return "target";
+    case CellState::kIgnored: return "ignored";
+  }
+  return "invalid";
+}
+
+Status VoxelGridOptions::Validate() const {
+  if (!(resolution_m > 1e-4 && resolution_m <= 100.0)) {
+    return Status::InvalidInput("resolution_m must be in (1e-4, 100] m, got " + std::to_string(resolution_m));
+  }
+  if (obstacle_threshold < 1 || obstacle_threshold > 255) {
+    return Status::InvalidInput("obstacle_threshold must be in [1, 255], got " +
+                                std::to_string(obstacle_threshold));
+  }
+  if (initial_state != CellState::kFree && initial_state != CellState::kUnknown) {
+    return Status::InvalidInput("initial_state must be free or unknown");
+  }
+  if (!(max_range_m > 0.0) || !std::isfinite(max_range_m)) {
+    return Status::InvalidInput("max_range_m must be positive and finite, got " + std::to_string(max_range_m));
+  }
+  if (!std::isfinite(hover_guard_m)) return Status::InvalidInput("hover_guard_m must be finite");
+  if (!(vanish_distance_m >= 0.0) || !(vanish_time_s >= 0.0)) {
+    return Status::InvalidInput("vanish_distance_m and vanish_time_s must be >= 0");
+  }
+  if (!(max_distance_m >= resolution_m) || max_distance_m / resolution_m > 127.0) {
+    return Status::InvalidInput("max_distance_m must be in [resolution_m, 127 * resolution_m], got " +
+                                std::to_string(max_distance_m));
+  }
+  return Status::Ok();
+}
+
+namespace {
+
+constexpr int kBrickBits = 3;
+constexpr int kBrickSide = 1 << kBrickBits;          // 8 cubes
+constexpr int kBrickCubes = kBrickSide * kBrickSide * kBrickSide;  // 512
+constexpr int kCubeBytes = 15;
+constexpr std::int64_t kIndexLimit = std::int64_t{1} << 23;  // cube index range [-2^23, 2^23)
+constexpr std::int32_t kBrickBias = 1 << 20;
+
+// Cube layout (15 bytes):
+//   [0]      meta: bits 0-2 state, bit 3 observed, bit 4 end mark, bit 5 ray mark, bit 6 has camera
+//   [1]      inliers (saturating at 255)
+//   [2..5]   last camera position: 3 x 10-bit signed offsets from the cube centre (biased by 512)
+//   [6..8]   last update time, 10 ms ticks (24 bits, saturating)
+//   [9..11]  odometer at last update, 1 cm ticks (24 bits, saturating)
+//   [12..14] offset to the nearest obstacle cube in cubes, int8 x 3; x = -128: none
+constexpr std::uint8_t kStateMask = 0x07;
+constexpr std::uint8_t kObserved = 0x08;
+constexpr std::uint8_t kEndMark = 0x10;
+constexpr std::uint8_t kRayMark = 0x20;
+constexpr std::uint8_t kHasCam = 0x40;
+constexpr std::int8_t kNoSite = -128;
+constexpr std::uint32_t kMax24 = (1u << 24) - 1;
+
+inline CellState StateOf(const std::uint8_t* c) { return static_cast<CellState>(c[0] & kStateMask); }
+inline void PutState(std::uint8_t* c, CellState s) {
+  c[0] = static_cast<std::uint8_t>((c[0] & ~kStateMask) | static_cast<std::uint8_t>(s));
+}
+inline std::uint32_t Get24(const std::uint8_t* p) {
+  return std::uint32_t{p[0]} | (std::uint32_t{p[1]} << 8) | (std::uint32_t{p[2]} << 16);
+}
+inline void Put24(std::uint8_t* p, std::uint32_t v) {
+  p[0] = static_cast<std::uint8_t>(v);
+  p[1] = static_cast<std::uint8_t>(v >> 8);
+  p[2] = static_cast<std::uint8_t>(v >> 16);
+}
+inline bool HasSite(const std::uint8_t* c) { return static_cast<std::int8_t>(c[12]) != kNoSite; }
+inline Eigen::Vector3i SiteOffset(const std::uint8_t* c) {
+  return {static_cast<std::int8_t>(c[12]), static_cast<std::int8_t>(c[13]), static_cast<std::int8_t>(c[14])};
+}
+inline void PutSite(std::uint8_t* c, const Eigen::Vector3i& o) {
+  c[12] = static_cast<std::uint8_t>(static_cast<std::int8_t>(o.x()));
+  c[13] = static_cast<std::uint8_t>(static_cast<std::int8_t>(o.y()));
+  c[14] = static_cast<std::uint8_t>(static_cast<std::int8_t>(o.z()));
+}
+inline void ClearSite(std::uint8_t* c) { c[12] = static_cast<std::uint8_t>(kNoSite); }
+
+struct Brick {
+  Eigen::Vector3i index;  // brick index: cube index >> 3
+  std::uint8_t data[kBrickCubes * kCubeBytes];
+};
+
+inline int LocalIndex(const Eigen::Vector3i& ci) {
+  return (ci.x() & (kBrickSide - 1)) | ((ci.y() & (kBrickSide - 1)) << kBrickBits) |
+         ((ci.z() & (kBrickSide - 1)) << (2 * kBrickBits));
+}
+inline Eigen::Vector3i BrickOf(const Eigen::Vector3i& ci) {
+  return {ci.x() >> kBrickBits, ci.y() >> kBrickBits, ci.z() >> kBrickBits};
+}
+inline std::uint64_t PackKey(const Eigen::Vector3i& b) {
+  return (static_cast<std::uint64_t>(b.x() + kBrickBias) << 42) |
+         (static_cast<std::uint64_t>(b.y() + kBrickBias) << 21) | static_cast<std::uint64_t>(b.z() + kBrickBias);
+}
+
+// 26-neighbourhood offsets.
+struct Neighbours {
+  std::array<Eigen::Vector3i, 26> d;
+  Neighbours() {
+    int n = 0;
+    for (int z = -1; z <= 1; ++z)
+      for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x)
+          if (x || y || z) d[n++] = Eigen::Vector3i(x, y, z);
+  }
+};
+const Neighbours kNeighbours;
+
+}  // namespace
+
+struct VoxelGrid::Impl {
+  VoxelGridOptions opt;
+  double res = 0.1, inv_res = 10.0;
+  double cam_quantum = 0.02;  // metres per step of the stored camera offset
+  int max_d_cubes = 30;
+  int max_d2 = 900;           // squared, in cubes
+  std::vector<std::unique_ptr<Brick>> bricks;
+  // Open-addressing hash (linear probing) from packed brick key to index in bricks.
+  std::vector<std::uint64_t> keys;
+  std::vector<std::uint32_t> vals;
+  int hash_shift = 64 - 10;
+  // Pending distance-field changes.
+  std::vector<Eigen::Vector3i> added, removed;
+  // Scratch (reused between calls).
+  std::vector<std::uint8_t*> marked;
+  std::vector<std::uint32_t> marked_point;
+  std::vector<Eigen::Vector3i> marked_index;
+  std::vector<Eigen::Vector3i> queue, raise_queue;
+
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+
+  explicit Impl(const VoxelGridOptions& o) : opt(o) {
+    res = o.resolution_m;
+    inv_res = 1.0 / res;
+    cam_quantum = std::max(0.02, (o.max_range_m + res) / 511.0);
+    max_d_cubes = static_cast<int>(std::floor(o.max_distance_m * inv_res + 1e-9));
+    max_d2 = max_d_cubes * max_d_cubes;
+    keys.assign(1024, kEmpty);
+    vals.assign(1024, 0);
+  }
+
+  std::size_t Slot(std::uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> hash_shift);
+  }
+
+  Brick* FindBrick(const Eigen::Vector3i& b) const {
+    const std::uint64_t key = PackKey(b);
+    const std::size_t mask = keys.size() - 1;
+    for (std::size_t s = Slot(key);; s = (s + 1) & mask) {
+      if (keys[s] == key) return bricks[vals[s]].get();
+      if (keys[s] == kEmpty) return nullptr;
+    }
+  }
+
+  void Rehash() {
+    const std::size_t cap = keys.size() * 2;
+    keys.assign(cap, kEmpty);
+    vals.assign(cap, 0);
+    --hash_shift;
+    for (std::uint32_t i = 0; i < bricks.size(); ++i) Insert(PackKey(bricks[i]->index), i);
+  }
+  void Insert(std::uint64_t key, std::uint32_t v) {
+    const std::size_t mask = keys.size() - 1;
+    std::size_t s = Slot(key);
+    while (keys[s] != kEmpty) s = (s + 1) & mask;
+    keys[s] = key;
+    vals[s] = v;
+  }
+
+  Brick* GetBrick(const Eigen::Vector3i& b) {
+    if (Brick* f = FindBrick(b)) return f;
+    if (2 * (bricks.size() + 1) > keys.size()) Rehash();
+    auto brick = std::make_unique<Brick>();
+    brick->index = b;
+    for (int i = 0; i < kBrickCubes; ++i) {
+      std::uint8_t* c = brick->data + i * kCubeBytes;
+      std::memset(c, 0, kCubeBytes);
+      c[0] = static_cast<std::uint8_t>(opt.initial_state);
+      ClearSite(c);
+    }
+    Insert(PackKey(b), static_cast<std::uint32_t>(bricks.size()));
+    bricks.push_back(std::move(brick));
+    return bricks.back().get();
+  }
+
+  static bool InRange(const Eigen::Vector3i& ci) {
+    constexpr int lim = static_cast<int>(kIndexLimit);
+    return ci.x() >= -lim && ci.x() < lim && ci.y() >= -lim && ci.y() < lim && ci.z() >= -lim && ci.z() < lim;
+  }
+
+  // Returns false when p is outside the index range.
+  bool Index(const Eigen::Vector3d& p, Eigen::Vector3i* ci) const {
+    const double x = std::floor(p.x() * inv_res), y = std::floor(p.y() * inv_res), z = std::floor(p.z() * inv_res);
+    const double lim = static_cast<double>(kIndexLimit);
+    if (!(x >= -lim && x < lim && y >= -lim && y < lim && z >= -lim && z < lim)) return false;
+    *ci = Eigen::Vector3i(static_cast<int>(x), static_cast<int>(y), static_cast<int>(z));
+    return true;
+  }
+  Eigen::Vector3d Center(const Eigen::Vector3i& ci) const { return (ci.cast<double>().array() + 0.5) * res; }
+
+  const std::uint8_t* Find(const Eigen::Vector3i& ci) const {
+    const Brick* b = FindBrick(BrickOf(ci));
+    return b ? b->data + LocalIndex(ci) * kCubeBytes : nullptr;
+  }
+  std::uint8_t* Get(const Eigen::Vector3i& ci) { return GetBrick(BrickOf(ci))->data + LocalIndex(ci) * kCubeBytes; }
+
+  bool IsObstacleCube(const Eigen::Vector3i& ci) const {
+    const std::uint8_t* c = Find(ci);
+    return c && StateOf(c) == CellState::kObstacle;
+  }
+
+  // Changes the state of a cube and records obstacle transitions for the distance field.
+  void ChangeState(std::uint8_t* c, const Eigen::Vector3i& ci, CellState s) {
+    const CellState old = StateOf(c);
+    if (old == s) return;
+    PutState(c, s);
+    if (old == CellState::kObstacle) removed.push_back(ci);
+    if (s == CellState::kObstacle) added.push_back(ci);
+  }
+
+  std::uint32_t TimeTicks(SimTimeNs t) const {
+    const double ticks = std::floor(static_cast<double>(t) / 1e7);
+    return static_cast<std::uint32_t>(std::clamp(ticks, 0.0, static_cast<double>(kMax24)));
+  }
+  static std::uint32_t OdoTicks(double odo_m) {
+    const double ticks = std::floor(odo_m * 100.0);
+    if (!(ticks >= 0.0)) return 0;
+    return static_cast<std::uint32_t>(std::min(ticks, static_cast<double>(kMax24)));
+  }
+
+  std::uint32_t EncodeCam(const Eigen::Vector3d& offset) const {
+    std::uint32_t v = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double q = std::clamp(std::round(offset[a] / cam_quantum), -511.0, 511.0);
+      v |= static_cast<std::uint32_t>(static_cast<int>(q) + 512) << (10 * a);
+    }
+    return v;
+  }
+  Eigen::Vector3d DecodeCam(std::uint32_t v) const {
+    Eigen::Vector3d o;
+    for (int a = 0; a < 3; ++a) o[a] = (static_cast<int>((v >> (10 * a)) & 0x3FF) - 512) * cam_quantum;
+    return o;
+  }
+
+  // The endpoint rule of section 1.3 for one cube hit by `origin`'s points.
+  // Returns true when the inlier count was raised.
+  bool UpdateEndpoint(std::uint8_t* c, const Eigen::Vector3i& ci, const Eigen::Vector3d& origin,
+                      std::uint32_t t_ticks, std::uint32_t odo_ticks, std::size_t* became_obstacle) {
+    c[0] |= kObserved;
+    const Eigen::Vector3d center = Center(ci);
+    bool counts = !(c[0] & kHasCam) || opt.hover_guard_m < 0.0;
+    if (!counts) {
+      std::uint32_t cam;
+      std::memcpy(&cam, c + 2, 4);
+      counts = (origin - (center + DecodeCam(cam))).norm() > opt.hover_guard_m;
+    }
+    if (counts) {
+      if (c[1] < 255) ++c[1];
+      const std::uint32_t cam = EncodeCam(origin - center);
+      std::memcpy(c + 2, &cam, 4);
+      c[0] |= kHasCam;
+    }
+    Put24(c + 6, t_ticks);
+    Put24(c + 9, odo_ticks);
+    const CellState s = StateOf(c);
+    if ((s == CellState::kFree || s == CellState::kUnknown || s == CellState::kOccupied) && c[1] > 0) {
+      const CellState ns = c[1] >= opt.obstacle_threshold ? CellState::kObstacle : CellState::kOccupied;
+      if (ns == CellState::kObstacle) ++*became_obstacle;
+      ChangeState(c, ci, ns);
+    }
+    return counts;
+  }
+
+  // The clearing rule for a cube crossed by a ray (see VoxelGridOptions::ray_clearing).
+  void ClearCrossed(std::uint8_t* c, const Eigen::Vector3i& ci) {
+    c[0] |= kObserved;
+    switch (StateOf(c)) {
+      case CellState::kUnknown: ChangeState(c, ci, CellState::kFree); break;
+      case CellState::kOccupied:
+        if (c[1] > 0) --c[1];
+        if (c[1] == 0) {
+          c[0] &= static_cast<std::uint8_t>(~kHasCam);
+          ChangeState(c, ci, CellState::kFree);
+        }
+        break;
+      default: break;  // free stays free; obstacle, target and ignored are not cleared by rays
+    }
+  }
+
+  // Amanatides-Woo 3D DDA over the cubes from the cube of a to the cube of b;
+  // calls f(index) for every cube crossed before the cube of b (b's cube excluded).
+  // Returns false when a or b is out of the index range.
+  template <typename F>
+  bool Traverse(const Eigen::Vector3d& a, const Eigen::Vector3d& b, F&& f) const {
+    Eigen::Vector3i ca, cb;
+    if (!Index(a, &ca) || !Index(b, &cb)) return false;
+    const Eigen::Vector3d d = b - a;
+    Eigen::Vector3i step;
+    Eigen::Vector3d t_max, t_delta;
+    for (int i = 0; i < 3; ++i) {
+      if (d[i] > 0) {
+        step[i] = 1;
+        t_delta[i] = res / d[i];
+        t_max[i] = ((ca[i] + 1) * res - a[i]) / d[i];
+      } else if (d[i] < 0) {
+        step[i] = -1;
+        t_delta[i] = -res / d[i];
+        t_max[i] = (ca[i] * res - a[i]) / d[i];
+      } else {
+        step[i] = 0;
+        t_delta[i] = std::numeric_limits<double>::infinity();
+        t_max[i] = std::numeric_limits<double>::infinity();
+      }
+    }
+    Eigen::Vector3i c = ca;
+    // Bounded by the Manhattan distance between the end cubes (guards against rounding).
+    int n = (cb - ca).cwiseAbs().sum();
+    while (n-- > 0 && c != cb) {
+      f(c);
+      int axis = 0;
+      if (t_max[1] < t_max[axis]) axis = 1;
+      if (t_max[2] < t_max[axis]) axis = 2;
+      c[axis] += step[axis];
+      t_max[axis] += t_delta[axis];
+    }
+    return true;
+  }
+
+  // Brings the nearest-obstacle offsets up to date after obstacle changes: a raise
+  // wave clears cubes whose nearest obstacle disappeared, then a lower wave (label
+  // correcting, FIFO) propagates sites to 26-neighbours while it shortens their
+  // distance, up to max_distance (Lau, Sprunk, Burgard 2013, dynamic EDT).
+  void UpdateDistances() {
+    if (added.empty() && removed.empty()) return;
+    queue.clear();
+    raise_queue.clear();
+    for (const Eigen::Vector3i& ci : removed) {
+      std::uint8_t* c = Get(ci);
+      if (StateOf(c) == CellState::kObstacle) continue;  // removed and re-added
+      ClearSite(c);
+      raise_queue.push_back(ci);
+    }
+    for (std::size_t h = 0; h < raise_queue.size(); ++h) {
+      const Eigen::Vector3i ci = raise_queue[h];
+      for (const Eigen::Vector3i& d : kNeighbours.d) {
+        const Eigen::Vector3i ni = ci + d;
+        Brick* b = FindBrick(BrickOf(ni));
+        if (!b) continue;
+        std::uint8_t* n = b->data + LocalIndex(ni) * kCubeBytes;
+        if (!HasSite(n)) continue;
+        if (!IsObstacleCube(ni + SiteOffset(n))) {
+          ClearSite(n);
+          raise_queue.push_back(ni);
+        } else {
+          queue.push_back(ni);
+        }
+      }
+    }
+    for (const Eigen::Vector3i& ci : added) {
+      std::uint8_t* c = Get(ci);
+      if (StateOf(c) != CellState::kObstacle) continue;
+      PutSite(c, Eigen::Vector3i::Zero());
+      queue.push_back(ci);
+    }
+    for (std::size_t h = 0; h < queue.size(); ++h) {
+      const Eigen::Vector3i ci = queue[h];
+      Brick* cb = FindBrick(BrickOf(ci));
+      std::uint8_t* c = cb->data + LocalIndex(ci) * kCubeBytes;
+      if (!HasSite(c)) continue;
+      const Eigen::Vector3i site = ci + SiteOffset(c);
+      if (!IsObstacleCube(site)) {
+        ClearSite(c);
+        continue;
+      }
+      const Eigen::Vector3i lc(ci.x() & 7, ci.y() & 7, ci.z() & 7);
+      const bool interior = lc.minCoeff() >= 1 && lc.maxCoeff() <= 6;
+      for (const Eigen::Vector3i& d : kNeighbours.d) {
+        const Eigen::Vector3i ni = ci + d;
+        const Eigen::Vector3i off = site - ni;
+        const int d2 = off.squaredNorm();
+        if (d2 > max_d2) continue;
+        std::uint8_t* n = interior ? cb->data + LocalIndex(ni) * kCubeBytes : Get(ni);
+        if (HasSite(n) && SiteOffset(n).squaredNorm() <= d2) continue;
+        PutSite(n, off);  // bricks are heap-allocated: c and cb stay valid when Get() allocates
+        queue.push_back(ni);
+      }
+    }
+    added.clear();
+    removed.clear();
+    queue.clear();
+    raise_queue.clear();
+  }
+
+  void SetStateNoUpdate(const Eigen::Vector3d& p_W, CellState s);
+
+  double Distance(const Eigen::Vector3d& p) const {
+    Eigen::Vector3i ci;
+    if (!Index(p, &ci)) return opt.max_distance_m;
+    const std::uint8_t* c = Find(ci);
+    if (!c || !HasSite(c)) return opt.max_distance_m;
+    const Eigen::Vector3i o = SiteOffset(c);
+    return std::min(std::sqrt(static_cast<double>(o.squaredNorm())) * res, opt.max_distance_m);
+  }
+};
+
+VoxelGrid::VoxelGrid(const VoxelGridOptions& options) {
+  const Status s = options.Validate();
+  ASV_CHECK(s.ok(), "VoxelGridOptions: " + s.message());
+  impl_ = std::make_unique<Impl>(options);
+}
+VoxelGrid::~VoxelGrid() = default;
+VoxelGrid::VoxelGrid(VoxelGrid&&) noexcept = default;
+VoxelGrid& VoxelGrid::operator=(VoxelGrid&&) noexcept = default;
+
+InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W, const Eigen::Vector3d& origin_W,
+                                    SimTimeNs t, double odometer_m) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Impl& m = *impl_;
+  InsertStats st;
+  st.points = points_W.size();
+  Eigen::Vector3i origin_index;
+  if (!origin_W.allFinite()) {
+    st.skipped_nonfinite = points_W.size();
+    return st;
+  }
+  if (!m.Index(origin_W, &origin_index)) {
+    st.skipped_range = points_W.size();
+    return st;
+  }
+  const std::uint32_t t_ticks = m.TimeTicks(t);
+  const std::uint32_t odo_ticks = Impl::OdoTicks(odometer_m);
+  const double range2 = m.opt.max_range_m * m.opt.max_range_m;
+  m.marked.clear();
+  m.marked_point.clear();
+  m.marked_index.clear();
+  // Pass 1: group the points by end cube (the first point of each cube is its ray's end).
+  Brick* cache = nullptr;
+  Eigen::Vector3i cache_index(0, 0, 0);
+  for (std::size_t i = 0; i < points_W.size(); ++i) {
+    const Eigen::Vector3d& p = points_W[i];
+    if (!p.allFinite()) {
+      ++st.skipped_nonfinite;
+      continue;
+    }
+    Eigen::Vector3i ci;
+    if ((p - origin_W).squaredNorm() > range2 || !m.Index(p, &ci)) {
+      ++st.skipped_range;
+      continue;
+    }
+    const Eigen::Vector3i bi = BrickOf(ci);
+    if (!cache || bi != cache_index) {
+      cache = m.GetBrick(bi);
+      cache_index = bi;
+    }
+    std::uint8_t* c = cache->data + LocalIndex(ci) * kCubeBytes;
+    if (c[0] & kEndMark) continue;
+    c[0] |= kEndMark;
+    m.marked.push_back(c);
+    m.marked_point.push_back(static_cast<std::uint32_t>(i));
+    m.marked_index.push_back(ci);
+  }
+  const std::size_t n_end = m.marked.size();
+  // Pass 2: the endpoint rule, once per cube (one origin: the hover guard admits one inlier).
+  for (std::size_t k = 0; k < n_end; ++k) {
+    if (m.UpdateEndpoint(m.marked[k], m.marked_index[k], origin_W, t_ticks, odo_ticks, &st.became_obstacle)) {
+      ++st.counted;
+    }
+  }
+  // Pass 3: one ray per end cube, each crossed cube cleared at most once per call.
+  if (m.opt.ray_clearing) {
+    for (std::size_t k = 0; k < n_end; ++k) {
+      const Eigen::Vector3d end = points_W[m.marked_point[k]];
+      cache = nullptr;
+      m.Traverse(origin_W, end, [&](const Eigen::Vector3i& ci) {
+        const Eigen::Vector3i bi = BrickOf(ci);
+        if (!cache || bi != cache_index) {
+          cache = m.GetBrick(bi);
+          cache_index = bi;
+        }
+        std::uint8_t* c = cache->data + LocalIndex(ci) * kCubeBytes;
+        if (c[0] & (kEndMark | kRayMark)) return;
+        c[0] |= kRayMark;
+        m.marked.push_back(c);
+        m.ClearCrossed(c, ci);
+      });
+    }
+  }
+  for (std::uint8_t* c : m.marked) c[0] &= static_cast<std::uint8_t>(~(kEndMark | kRayMark));
+  if (m.opt.update_distance_field) m.UpdateDistances();
+  st.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return st;
+}
+
+void VoxelGrid::SetState(const Eigen::Vector3d& p_W, CellState s) {
+  impl_->SetStateNoUpdate(p_W, s);
+  if (impl_->opt.update_distance_field) impl_->UpdateDistances();
+}
+
+void VoxelGrid::SetStates(const std::vector<Eigen::Vector3d>& points_W, CellState s) {
+  for (const Eigen::Vector3d& p : points_W) impl_->SetStateNoUpdate(p, s);
+  if (impl_->opt.update_distance_field) impl_->UpdateDistances();
+}
+
+void VoxelGrid::Impl::SetStateNoUpdate(const Eigen::Vector3d& p_W, CellState s) {
+  Impl& m = *this;
+  Eigen::Vector3i ci;
+  if (!p_W.allFinite() || !m.Index(p_W, &ci)) return;
+  std::uint8_t* c = m.Get(ci);
+  c[0] |= kObserved;
+  const int thr = m.opt.obstacle_threshold;
+  switch (s) {
+    case CellState::kObstacle: c[1] = static_cast<std::uint8_t>(std::max<int>(c[1], thr)); break;
+    case CellState::kOccupied:
+      c[1] = static_cast<std::uint8_t>(thr > 1 ? std::clamp<int>(c[1], 1, thr - 1) : std::max<int>(c[1], 1));
+      break;
+    case CellState::kFree:
+    case CellState::kUnknown:
+      c[1] = 0;
+      c[0] &= static_cast<std::uint8_t>(~kHasCam);
+      break;
+    default: break;
+  }
+  m.ChangeState(c, ci, s);
+}
+
+void VoxelGrid::MarkTarget(const Eigen::Vector3d& target_W, const std::vector<Eigen::Vector3d>& viewpoints_W) {
+  Impl& m = *impl_;
+  Eigen::Vector3i ti;
+  if (!target_W.allFinite() || !m.Index(target_W, &ti)) return;
+  std::uint8_t* tc = m.Get(ti);
+  tc[0] |= kObserved;
+  m.ChangeState(tc, ti, CellState::kTarget);
+  for (const Eigen::Vector3d& v : viewpoints_W) {
+    if (!v.allFinite()) continue;
+    m.Traverse(v, target_W, [&](const Eigen::Vector3i& ci) {
+      std::uint8_t* c = m.Get(ci);
+      c[0] |= kObserved;
+      m.ChangeState(c, ci, CellState::kIgnored);
+    });
+  }
+  if (m.opt.update_distance_field) m.UpdateDistances();
+}
+
+std::size_t VoxelGrid::Vanish(SimTimeNs now, double odometer_m) {
+  Impl& m = *impl_;
+  if (m.opt.vanish_distance_m <= 0.0 && m.opt.vanish_time_s <= 0.0) return 0;
+  const std::uint32_t now_t = m.TimeTicks(now);
+  const std::uint32_t now_o = Impl::OdoTicks(odometer_m);
+  std::size_t n = 0;
+  for (auto& b : m.bricks) {
+    for (int i = 0; i < kBrickCubes; ++i) {
+      std::uint8_t* c = b->data + i * kCubeBytes;
+      const CellState s = StateOf(c);
+      if (s != CellState::kOccupied && s != CellState::kObstacle) continue;
+      const double age_s = (static_cast<double>(now_t) - Get24(c + 6)) * 0.01;
+      const double travelled_m = (static_cast<double>(now_o) - Get24(c + 9)) * 0.01;
+      const bool old_t = m.opt.vanish_time_s > 0.0 && age_s > m.opt.vanish_time_s;
+      const bool old_d = m.opt.vanish_distance_m > 0.0 && travelled_m > m.opt.vanish_distance_m;
+      if (!old_t && !old_d) continue;
+      const Eigen::Vector3i ci = b->index * kBrickSide + Eigen::Vector3i(i & 7, (i >> 3) & 7, i >> 6);
+      c[1] = 0;
+      c[0] &= static_cast<std::uint8_t>(~(kHasCam | kObserved));
+      m.ChangeState(c, ci, m.opt.initial_state);
+      ++n;
+    }
+  }
+  if (m.opt.update_distance_field) m.UpdateDistances();
+  return n;
+}
+
+void VoxelGrid::UpdateDistanceField() { impl_->UpdateDistances(); }
+
+CellState VoxelGrid::StateAt(const Eigen::Vector3d& p_W) const {
+  Eigen::Vector3i ci;
+  if (!p_W.allFinite() || !impl_->Index(p_W, &ci)) return impl_->opt.initial_state;
+  const std::uint8_t* c = impl_->Find(ci);
+  return c ? StateOf(c) : impl_->opt.initial_state;
+}
+
+int VoxelGrid::InliersAt(const Eigen::Vector3d& p_W) const {
+  Eigen::Vector3i ci;
+  if (!p_W.allFinite() || !impl_->Index(p_W, &ci)) return 0;
+  const std::uint8_t* c = impl_->Find(ci);
+  return c ? c[1] : 0;
+}
+
+double VoxelGrid::DistanceToObstacle(const Eigen::Vector3d& p_W) const { return impl_->Distance(p_W); }
+
+double VoxelGrid::DistanceToUnknown(const Eigen::Vector3d& p_W, double max_m) const {
+  const Impl& m = *impl_;
+  Eigen::Vector3i ci;
+  if (!(max_m > 0.0) || !p_W.allFinite() || !m.Index(p_W, &ci)) return std::max(max_m, 0.0);
+  const int r = static_cast<int>(std::floor(max_m * m.inv_res));
+  const bool unknown_default = m.opt.initial_state == CellState::kUnknown;
+  int best2 = std::numeric_limits<int>::max();
+  const int r2 = r * r;
+  for (int z = -r; z <= r; ++z) {
+    for (int y = -r; y <= r; ++y) {
+      for (int x = -r; x <= r; ++x) {
+        const int d2 = x * x + y * y + z * z;
+        if (d2 > r2 || d2 >= best2) continue;
+        const std::uint8_t* c = m.Find(ci + Eigen::Vector3i(x, y, z));
+        const bool unknown = c ? StateOf(c) == CellState::kUnknown : unknown_default;
+        if (unknown) best2 = d2;
+      }
+    }
+  }
+  if (best2 == std::numeric_limits<int>::max()) return max_m;
+  return std::min(std::sqrt(static_cast<double>(best2)) * m.res, max_m);
+}
+
+namespace {
+// Step along a segment after a sample at clearance d (>= min_d): the cube centre
+// of a point moved by s moves by at most s + sqrt(3) r, so steps of
+// d - min_d - sqrt(3) r keep the bound; never more coarsely than r / 2 otherwise.
+double SafeStep(double d, double min_d, double res) {
+  return std::max(0.5 * res, d - min_d - std::sqrt(3.0) * res);
+}
+}  // namespace
+
+bool VoxelGrid::SegmentClear(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W, double min_distance_m) const {
+  const Eigen::Vector3d ab = b_W - a_W;
+  const double len = ab.norm();
+  if (!std::isfinite(len)) return false;
+  const Eigen::Vector3d dir = len > 0 ? Eigen::Vector3d(ab / len) : Eigen::Vector3d::Zero();
+  double s = 0.0;
+  while (true) {
+    const Eigen::Vector3d p = s >= len ? b_W : Eigen::Vector3d(a_W + s * dir);
+    const double d = impl_->Distance(p);
+    if (d < min_distance_m) return false;
+    if (s >= len) return true;
+    s = std::min(len, s + SafeStep(d, min_distance_m, impl_->res));
+  }
+}
+
+std::optional<VoxelGrid::PathHit> VoxelGrid::FirstObstacleAlong(const std::vector<Eigen::Vector3d>& polyline_W,
+                                                                double min_distance_m) const {
+  double along = 0.0;
+  if (polyline_W.size() == 1 && impl_->Distance(polyline_W[0]) < min_distance_m) {
+    return PathHit{0, polyline_W[0], 0.0};
+  }
+  for (std::size_t i = 0; i + 1 < polyline_W.size(); ++i) {
+    const Eigen::Vector3d& a = polyline_W[i];
+    const Eigen::Vector3d ab = polyline_W[i + 1] - a;
+    const double len = ab.norm();
+    const Eigen::Vector3d dir = len > 0 ? Eigen::Vector3d(ab / len) : Eigen::Vector3d::Zero();
+    double s = 0.0;
+    while (true) {
+      const Eigen::Vector3d p = s >= len ? polyline_W[i + 1] : Eigen::Vector3d(a + s * dir);
+      const double d = impl_->Distance(p);
+      if (d < min_distance_m) return PathHit{i, p, along + std::min(s, len)};
+      if (s >= len) break;
+      s = std::min(len, s + SafeStep(d, min_distance_m, impl_->res));
+    }
+    along += len;
+  }
+  return std::nullopt;
+}
+
+const VoxelGridOptions& VoxelGrid::options() const { return impl_->opt; }
+double VoxelGrid::resolution() const { return impl_->res; }
+Eigen::Vector3i VoxelGrid::CubeIndex(const Eigen::Vector3d& p_W) const {
+  Eigen::Vector3i ci = Eigen::Vector3i::Zero();
+  impl_->Index(p_W, &ci);
+  return ci;
+}
+Eigen::Vector3d VoxelGrid::CubeCenter(const Eigen::Vector3i& index) const { return impl_->Center(index); }
+std::size_t VoxelGrid::NumCubes() const { return impl_->bricks.size() * kBrickCubes; }
+
+std::array<std::size_t, kNumCellStates> VoxelGrid::CountByState() const {
+  std::array<std::size_t, kNumCellStates> n{};
+  for (const auto& b : impl_->bricks) {
+    for (int i = 0; i < kBrickCubes; ++i) {
+      const std::uint8_t* c = b->data + i * kCubeBytes;
+      if (c[0] & kObserved) ++n[static_cast<int>(StateOf(c))];
+    }
+  }
+  return n;
+}
+
+std::size_t VoxelGrid::MemoryBytes() const {
+  const Impl& m = *impl_;
+  return m.bricks.size() * (sizeof(Brick) + sizeof(std::unique_ptr<Brick>)) +
+         m.keys.capacity() * sizeof(std::uint64_t) + m.vals.capacity() * sizeof(std::uint32_t) +
+         (m.queue.capacity() + m.raise_queue.capacity() + m.added.capacity() + m.removed.capacity() +
+          m.marked_index.capacity()) * sizeof(Eigen::Vector3i) +
+         m.marked.capacity() * sizeof(std::uint8_t*) + m.marked_point.capacity() * sizeof(std::uint32_t);
+}
+
+void VoxelGrid::ForEachCube(const std::function<void(const CubeInfo&)>& f) const {
+  for (const auto& b : impl_->bricks) {
+    for (int i = 0; i < kBrickCubes; ++i) {
+      const std::uint8_t* c = b->data + i * kCubeBytes;
+      if (!(c[0] & kObserved)) continue;
+      CubeInfo info;
+      info.index = b->index * kBrickSide + Eigen::Vector3i(i & 7, (i >> 3) & 7, i >> 6);
+      info.center = impl_->Center(info.index);
+      info.state = StateOf(c);
+      info.inliers = c[1];
+      f(info);
+    }
+  }
+}
+
+}  // namespace asv::mapping
