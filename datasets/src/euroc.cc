@@ -242,9 +242,10 @@ Status YamlError(const fs::path& file, const YAML::Mark& mark, const std::string
 }
 
 // A numeric list of `n` entries (n < 0: any length >= 1) under `key`.
-Status ReadList(const fs::path& file, const YAML::Node& parent, const std::string& key, int n,
-                std::vector<double>* out) {
-  const YAML::Node node = parent[key];
+Status ReadList(const fs::path& file, const YAML::Node& parent, const std::string& key_in, int n,
+                std::vector<double>* out, const std::string& label = "") {
+  const YAML::Node node = parent[key_in];
+  const std::string& key = label.empty() ? key_in : label;
   if (!node) return YamlError(file, parent.Mark(), fmt::format("missing key '{}'", key));
   if (!node.IsSequence() || (n >= 0 && static_cast<int>(node.size()) != n) || node.size() == 0) {
     return YamlError(file, node.Mark(),
@@ -280,7 +281,7 @@ Result<Transform> ReadTbs(const fs::path& file, const YAML::Node& root) {
   ASV_RETURN_IF_ERROR(ReadScalar(file, tbs, "cols", &cols));
   if (rows != "4" || cols != "4") return YamlError(file, tbs.Mark(), "'T_BS' must be 4 x 4");
   std::vector<double> d;
-  ASV_RETURN_IF_ERROR(ReadList(file, tbs, "data", 16, &d));
+  ASV_RETURN_IF_ERROR(ReadList(file, tbs, "data", 16, &d, "T_BS.data"));
   Eigen::Matrix4d M;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) M(r, c) = d[4 * r + c];
