@@ -1,0 +1,114 @@
+// State and motion validity for the path planner (section 1.2: minimal distance
+// from obstacles, tied to the operative mode; maximum pitch and yaw). One
+// interface (OMPL-style) with two implementations: ClearanceValidityChecker on a
+// MapQuery (the vehicle's bounding sphere plus a mode margin, against the grid's
+// distance field) and, in supercover.h, the exact-voxel checker of the Moving AI
+// benchmark. World frame, metres, radians.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "asv/core/geometry.h"
+#include "asv/core/status.h"
+#include "asv/planning/map_query.h"
+
+namespace asv::planning {
+
+// The operative modes whose controllers differ in accuracy, hence in the minimum
+// obstacle distance the planner keeps (section 1.2, "Minimal distance").
+enum class OperativeMode { kFreeFlight, kApproach, kContact };
+const char* OperativeModeName(OperativeMode m);
+Result<OperativeMode> ParseOperativeMode(const std::string& name);
+
+enum class UnknownPolicy {
+  kAllowWithCost,  // unknown cubes are flyable; c_unk of equation (1) penalises them
+  kForbid,         // a state whose bounding sphere touches an unknown cube is invalid
+};
+
+struct ValidityOptions {
+  // Vehicle 0.50 x 0.50 x 0.20 m (ARCHITECTURE.md). We use its bounding sphere,
+  // radius sqrt(0.25^2 + 0.25^2 + 0.10^2) = 0.367 m: conservative for any yaw and
+  // pitch, and a single distance-field lookup per state.
+  double vehicle_radius_m = 0.367;
+  // Minimum distance between the vehicle's bounding sphere and obstacles, per mode.
+  double min_distance_free_flight_m = 0.10;
+  double min_distance_approach_m = 0.05;
+  double min_distance_contact_m = 0.0;
+  OperativeMode mode = OperativeMode::kFreeFlight;
+  UnknownPolicy unknown = UnknownPolicy::kAllowWithCost;
+  // Maximum pitch (climb or descent angle of a segment against the horizontal);
+  // pi/2 disables the constraint.
+  double max_pitch_rad = 1.5707963267948966;
+  // Maximum change of heading (yaw) between consecutive segments; pi disables it.
+  // Segments shorter than 1 mm horizontally have no heading and are not checked.
+  double max_yaw_change_rad = 3.141592653589793;
+
+  // vehicle_radius_m + the current mode's minimum distance: the smallest allowed
+  // DistanceToObstacle of a path point.
+  double RequiredClearance() const;
+  Status Validate() const;
+};
+
+// Pure virtual validity (OMPL's StateValidityChecker + MotionValidator in one).
+// Implementations are immutable after construction and safe to query from
+// several threads.
+class ValidityChecker {
+ public:
+  virtual ~ValidityChecker() = default;
+  // The search space: states outside are invalid.
+  virtual Aabb Bounds() const = 0;
+  virtual bool StateValid(const Eigen::Vector3d& p) const = 0;
+  // Every point of the straight segment a-b is valid and the segment respects the
+  // pitch limit. Precondition: nothing about a, b (they are checked too).
+  virtual bool MotionValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const = 0;
+  // Margin of p to the nearest invalid configuration, metres (>= 0; 0 when
+  // invalid or unknown); used for cost and for segment constraints.
+  virtual double Clearance(const Eigen::Vector3d& p) const = 0;
+  // Heading constraint between the segments a-b and b-c.
+  virtual double MaxYawChange() const = 0;
+  // The finest step motion checks use, metres.
+  virtual double Resolution() const = 0;
+};
+
+// Heading change between the segments a-b and b-c, radians in [0, pi]; 0 when
+// either segment has no horizontal extent (vertical or zero-length).
+double YawChange(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+// Pitch of segment a-b, radians in [-pi/2, pi/2] (positive climbing).
+double SegmentPitch(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+// Validity against a MapQuery's distance field. A state is valid when it lies in
+// `bounds` (the scenario's search space), DistanceToObstacle >= RequiredClearance
+// and, with UnknownPolicy::kForbid, DistanceToUnknown >= vehicle_radius_m.
+// Motion checks sphere-trace: from a valid point with free margin m the next
+// sample is max(m, resolution / 2) further, so every point of the segment lies in
+// a certified free ball or within half a cube of a checked sample.
+class ClearanceValidityChecker final : public ValidityChecker {
+ public:
+  // `map` must outlive the checker. Precondition: options.Validate().ok().
+  ClearanceValidityChecker(const MapQuery* map, const Aabb& bounds, const ValidityOptions& options);
+
+  Aabb Bounds() const override { return bounds_; }
+  bool StateValid(const Eigen::Vector3d& p) const override;
+  bool MotionValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const override;
+  double Clearance(const Eigen::Vector3d& p) const override;
+  double MaxYawChange() const override { return options_.max_yaw_change_rad; }
+  double Resolution() const override { return map_->Resolution(); }
+
+  const MapQuery& map() const { return *map_; }
+  const ValidityOptions& options() const { return options_; }
+  double required_clearance() const { return required_; }
+
+ private:
+  // Free margin of p (>= 0 when valid), -1 when invalid.
+  double Margin(const Eigen::Vector3d& p) const;
+  const MapQuery* map_;
+  Aabb bounds_;
+  ValidityOptions options_;
+  double required_;
+  double sin_max_pitch_;
+};
+
+}  // namespace asv::planning

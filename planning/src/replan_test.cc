@@ -1,0 +1,198 @@
+#include "asv/planning/replan.h"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "test_worlds.h"
+
+namespace asv::planning {
+namespace {
+
+using testing::Box;
+using testing::BoxWorld;
+using V = Eigen::Vector3d;
+
+// ---- Brake / Escape / Replan: each branch and each boundary (T_b = 1, T_e = 4).
+ReactionOptions Thresholds() {
+  ReactionOptions o;
+  o.brake_time_s = 1.0;
+  o.escape_time_s = 4.0;
+  return o;
+}
+
+TEST(DecideReaction, BrakesWhenTheTimeToCollisionIsAtMostTb) {
+  EXPECT_EQ(DecideReaction(0.1, 0.5, Thresholds()).reaction, Reaction::kBrake);  // 0.2 s
+  const ReactionDecision at = DecideReaction(0.5, 0.5, Thresholds());            // exactly T_b
+  EXPECT_DOUBLE_EQ(at.ttc_s, 1.0);
+  EXPECT_EQ(at.reaction, Reaction::kBrake);
+  EXPECT_EQ(DecideReaction(0.0, 0.3, Thresholds()).reaction, Reaction::kBrake);
+}
+
+TEST(DecideReaction, EscapesBetweenTbAndTe) {
+  EXPECT_EQ(DecideReaction(0.5 + 1e-9, 0.5, Thresholds()).reaction, Reaction::kEscape);  // just above T_b
+  EXPECT_EQ(DecideReaction(1.0, 0.5, Thresholds()).reaction, Reaction::kEscape);         // 2 s
+  EXPECT_EQ(DecideReaction(2.0, 0.5, Thresholds()).reaction, Reaction::kEscape);         // exactly T_e
+}
+
+TEST(DecideReaction, ReplansAboveTe) {
+  EXPECT_EQ(DecideReaction(2.0 + 1e-9, 0.5, Thresholds()).reaction, Reaction::kReplan);  // just above T_e
+  EXPECT_EQ(DecideReaction(10.0, 0.5, Thresholds()).reaction, Reaction::kReplan);
+  // Hovering (v_mean = 0): no collision ahead in time.
+  const ReactionDecision d = DecideReaction(1.0, 0.0, Thresholds());
+  EXPECT_TRUE(std::isinf(d.ttc_s));
+  EXPECT_EQ(d.reaction, Reaction::kReplan);
+  ReactionOptions bad;
+  bad.brake_time_s = 2.0;
+  bad.escape_time_s = 2.0;
+  EXPECT_FALSE(bad.Validate().ok());
+}
+
+TEST(RepTimeEstimator, UsesTheWorstRecentTimeWithASafetyFactor) {
+  RepTimeEstimator::Options o;
+  o.window = 3;
+  o.safety_factor = 2.0;
+  o.min_s = 0.001;
+  o.max_s = 1.0;
+  o.initial_s = 0.05;
+  RepTimeEstimator e(o);
+  EXPECT_DOUBLE_EQ(e.Estimate(), 0.05);
+  e.Record(0.010);
+  e.Record(0.030);
+  e.Record(0.020);
+  EXPECT_DOUBLE_EQ(e.Estimate(), 0.060);
+  e.Record(0.005);  // 0.010 leaves the window; 0.030 is still the worst
+  e.Record(0.004);  // now 0.030 leaves: worst of {0.020, 0.005, 0.004}
+  EXPECT_DOUBLE_EQ(e.Estimate(), 0.040);
+  e.Record(5.0);
+  EXPECT_DOUBLE_EQ(e.Estimate(), 1.0);  // clamped
+}
+
+// ---- selectDeviationWP on constructed paths (hand-computed positions).
+Path Line(std::initializer_list<V> pts) { return MakePath(std::vector<V>(pts), 0.0, 0.0); }
+
+TEST(SelectDeviationWaypoint, PicksTheFirstWaypointAfterQrpThatKeepsMaxRange) {
+  const Path old = Line({V(0, 0, 1), V(2, 0, 1), V(4, 0, 1), V(6, 0, 1), V(10, 0, 1)});
+  DeviationOptions o;
+  o.max_range_m = 1.0;
+  // q_c at x = 0.5, 1 s at 1 m/s: q_rp at x = 1.5; the obstacle at x = 8 (limit x = 7).
+  auto d = SelectDeviationWaypoint(V(0.5, 0.1, 1), V(8, 0, 1), old, 1.0, 1.0, o);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_EQ(d->kind, DeviationKind::kWaypoint);
+  EXPECT_EQ(d->old_index, 1u);
+  EXPECT_TRUE(d->waypoint.p.isApprox(V(2, 0, 1)));
+  EXPECT_TRUE(d->q_rp.isApprox(V(1.5, 0, 1)));
+  // q_rp at x = 4.5: the next waypoint x = 6 precedes the limit x = 7 and lies
+  // 2 m >= maxRange from q_obs, so it is taken.
+  d = SelectDeviationWaypoint(V(0.5, 0, 1), V(8, 0, 1), old, 4.0, 1.0, o);
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->old_index, 3u);
+}
+
+TEST(SelectDeviationWaypoint, TakesTheMidpointOfQrpAndQobsPrimeOnTheObstacleSegment) {
+  const Path old = Line({V(0, 0, 1), V(2, 0, 1), V(10, 0, 1)});
+  DeviationOptions o;
+  o.max_range_m = 1.5;
+  // q_rp at x = 3 (1 s at 1 m/s from x = 2); q_obs at x = 8; q'_obs at x = 6.5;
+  // no waypoint in (3, 6.5]: the midpoint x = 4.75.
+  auto d = SelectDeviationWaypoint(V(2, 0, 1), V(8, 0, 1), old, 1.0, 1.0, o);
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->kind, DeviationKind::kMidpoint);
+  EXPECT_TRUE(d->waypoint.p.isApprox(V(4.75, 0, 1)));
+  EXPECT_EQ(d->old_index, 1u);
+  EXPECT_NEAR(d->waypoint.yaw_rad, 0.0, 1e-12);
+}
+
+TEST(SelectDeviationWaypoint, WaypointTooCloseToTheObstacleInStraightLineIsSkipped) {
+  // The waypoint (7, 0.5) lies before the limit along the path but only 1.1 m from
+  // q_obs in straight line: with maxRange 1.2 the midpoint is used instead.
+  const Path old = Line({V(0, 0, 1), V(7, 0.5, 1), V(7, 4, 1)});
+  DeviationOptions o;
+  o.max_range_m = 1.2;
+  auto d = SelectDeviationWaypoint(V(0, 0, 1), V(7, 1.6, 1), old, 1.0, 1.0, o);
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->kind, DeviationKind::kMidpoint);
+}
+
+TEST(SelectDeviationWaypoint, FailsWhenQrpIsAlreadyWithinMaxRangeOfTheObstacle) {
+  const Path old = Line({V(0, 0, 1), V(10, 0, 1)});
+  DeviationOptions o;
+  o.max_range_m = 1.0;
+  auto d = SelectDeviationWaypoint(V(0, 0, 1), V(8, 0, 1), old, 7.5, 1.0, o);
+  EXPECT_FALSE(d.ok());
+  EXPECT_EQ(d.status().code(), StatusCode::kFailed);
+}
+
+TEST(SetThreshold, GrowsWithUrgency) {
+  CostOptions co;
+  co.weights = CostWeights::LengthOnly();
+  CostModel cost(nullptr, co);
+  ThresholdOptions o;
+  o.base_slack = 0.1;
+  o.urgency_slack = 0.5;
+  // Lower bound 10 m; t_rp / t_ttc = 0.5 -> 10 * (1 + 0.1 + 0.25).
+  EXPECT_NEAR(SetThreshold(cost, V(0, 0, 0), V(10, 0, 0), 1.0, 2.0, o), 13.5, 1e-12);
+  EXPECT_NEAR(SetThreshold(cost, V(0, 0, 0), V(10, 0, 0), 0.1, 100.0, o), 11.005, 1e-12);
+}
+
+// ---- Replan (Algorithm 2) and Escape in a world with an obstacle on the path.
+struct BlockedCorridor {
+  BlockedCorridor() : world(Box(0, 0, 0, 30, 10, 5)) {
+    world.AddBox(V(14, 3, 0), V(16, 7, 5));  // appeared on the old path y = 5
+    checker = std::make_unique<ClearanceValidityChecker>(&world, world.Bounds(), ValidityOptions{});
+    CostOptions co;
+    co.required_clearance_m = checker->required_clearance();
+    cost = std::make_unique<CostModel>(&world, co);
+    solver = MakeRrtConnectSolver(checker.get());
+  }
+  BoxWorld world;
+  std::unique_ptr<ClearanceValidityChecker> checker;
+  std::unique_ptr<CostModel> cost;
+  std::unique_ptr<RrtSolver> solver;
+};
+
+TEST(Replan, NewPathStartsAtTheDeviationPointAndJoinsTheOldPath) {
+  BlockedCorridor w;
+  const Path old = Line({V(1, 5, 2), V(6, 5, 2), V(20, 5, 2), V(28, 5, 2)});
+  RepTimeEstimator est;
+  est.Record(0.02);  // measured earlier: t_rp = 1.5 * 0.02 = 0.03 s
+  ReplanOptions o;
+  o.deviation.max_range_m = 2.0;
+  const V q_c(2, 5, 2), q_obs(13.5, 5, 2);
+  const double v = 0.5;
+  auto r = Replan(*w.solver, *w.checker, *w.cost, est, q_c, Waypoint{V(28, 5, 2), 0.0}, old, q_obs,
+                  (q_obs - q_c).norm() / v, v, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_NEAR(r->t_rp_s, 0.03, 1e-12);
+  // q_rp = 2 + 0.5 * 0.03 m along; the first waypoint after it keeping 2 m: (6, 5, 2).
+  EXPECT_EQ(r->deviation.kind, DeviationKind::kWaypoint);
+  EXPECT_TRUE(r->deviation.waypoint.p.isApprox(V(6, 5, 2)));
+  EXPECT_TRUE(r->new_path.front().p.isApprox(V(6, 5, 2)));
+  EXPECT_TRUE(r->new_path.back().p.isApprox(V(28, 5, 2)));
+  EXPECT_TRUE(r->joined.front().p.isApprox(q_c));
+  EXPECT_EQ(r->summary.status, SolveStatus::kExact);
+  for (std::size_t i = 0; i + 1 < r->joined.size(); ++i) {
+    EXPECT_TRUE(w.checker->MotionValid(r->joined[i].p, r->joined[i + 1].p)) << i;
+  }
+  EXPECT_EQ(est.samples(), 2u);  // the replan's own time was recorded
+}
+
+TEST(Escape, ReachesACloseSafeTargetAwayFromTheObstacle) {
+  BlockedCorridor w;
+  const V q_c(12.5, 5, 2), q_obs(13.5, 5, 2);
+  EscapeOptions o;
+  auto e = Escape(*w.solver, *w.checker, *w.cost, q_c, 0.0, q_obs, o);
+  ASSERT_TRUE(e.ok()) << e.status().message();
+  EXPECT_GE((e->target.p - q_obs).norm(), o.min_obstacle_distance_m);
+  EXPECT_LE((e->target.p - q_c).norm(), o.max_radius_m + 1e-9);
+  EXPECT_GE(w.checker->Clearance(e->target.p), o.target_margin_m);
+  ASSERT_GE(e->path.size(), 2u);
+  EXPECT_TRUE(e->path.front().p.isApprox(q_c));
+  for (std::size_t i = 0; i + 1 < e->path.size(); ++i) {
+    EXPECT_TRUE(w.checker->MotionValid(e->path[i].p, e->path[i + 1].p));
+  }
+}
+
+}  // namespace
+}  // namespace asv::planning
