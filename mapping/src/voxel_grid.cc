@@ -44,9 +44,8 @@ Status VoxelGridOptions::Validate() const {
   if (!(vanish_distance_m >= 0.0) || !(vanish_time_s >= 0.0)) {
     return Status::InvalidInput("vanish_distance_m and vanish_time_s must be >= 0");
   }
-  if (!(max_distance_m >= resolution_m) || max_distance_m / resolution_m > 127.0) {
-    return Status::InvalidInput("max_distance_m must be in [resolution_m, 127 * resolution_m], got " +
-                                std::to_string(max_distance_m));
+  if (!(max_distance_m > 0.0) || !std::isfinite(max_distance_m)) {
+    return Status::InvalidInput("max_distance_m must be positive and finite, got " + std::to_string(max_distance_m));
   }
   return Status::Ok();
 }
@@ -155,7 +154,9 @@ struct VoxelGrid::Impl {
     res = o.resolution_m;
     inv_res = 1.0 / res;
     cam_quantum = std::max(0.02, (o.max_range_m + res) / 511.0);
-    max_d_cubes = static_cast<int>(std::floor(o.max_distance_m * inv_res + 1e-9));
+    // The stored offsets are int8: at most 127 cubes; at least one cube.
+    opt.max_distance_m = std::clamp(o.max_distance_m, res, 127.0 * res);
+    max_d_cubes = static_cast<int>(std::floor(opt.max_distance_m * inv_res + 1e-9));
     max_d2 = max_d_cubes * max_d_cubes;
     keys.assign(1024, kEmpty);
     vals.assign(1024, 0);

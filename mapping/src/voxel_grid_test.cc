@@ -191,8 +191,12 @@ TEST(VoxelGrid, OptionsValidateRejectsBadValues) {
   o.initial_state = CellState::kObstacle;
   EXPECT_FALSE(o.Validate().ok());
   o = Opts();
-  o.max_distance_m = 20.0;  // 200 cubes: beyond the int8 offsets
+  o.max_distance_m = -1.0;
   EXPECT_FALSE(o.Validate().ok());
+  // Beyond 127 cubes the grid clamps (int8 offsets), and says so in options().
+  o.max_distance_m = 20.0;
+  EXPECT_TRUE(o.Validate().ok());
+  EXPECT_DOUBLE_EQ(VoxelGrid(o).options().max_distance_m, 12.7);
 }
 
 TEST(VoxelGrid, CubeIndexingIsFloorOfPointOverResolution) {

@@ -83,8 +83,9 @@ struct VoxelGridOptions {
   // travelled (metres of odometer) or this time (seconds) are discarded. 0 = off.
   double vanish_distance_m = 0.0;
   double vanish_time_s = 0.0;
-  // Distance queries are exact (to one cube) up to this, and saturate beyond; at
-  // most 127 cubes. Metres.
+  // Distance queries are exact (to one cube) up to this, and saturate beyond.
+  // Metres; the grid clamps it to [1, 127] cubes (int8 offsets): options() shows
+  // the value in use. The cost of an obstacle change grows with its cube.
   double max_distance_m = 3.0;
   // When false, the distance field is only brought up to date by
   // UpdateDistanceField() (e.g. to measure insertion alone); queries in between
