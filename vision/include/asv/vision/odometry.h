@@ -1,0 +1,112 @@
+// Stereo visual odometry front-to-back: per frame, features of the rectified
+// pair (extracted once), circular matching against the current keyframe,
+// egomotion (egomotion.h), and relocalisation by whole-image descriptor
+// matching against the keyframe when circular tracking fails (issue 3,
+// "Egomotion" and "Relocalisation"; the paper's libviso2 [6] stage, sec. 1.3).
+//
+// Keyframes: the reference of the motion estimate is the last keyframe, not the
+// previous frame, so a hovering vehicle accumulates no drift; the current frame
+// becomes the new keyframe when its inliers against the keyframe fall below
+// `keyframe_min_inliers` (or the keyframe is older than keyframe_max_frames).
+// The world pose of a keyframe is kept by the caller (VoPoseSource), which fuses
+// the motion in a Kalman filter; this class is only relative geometry.
+//
+// Frames: C is the rectified left camera (x right, y down, z forward).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include "asv/core/camera.h"
+#include "asv/core/pose.h"
+#include "asv/core/status.h"
+#include "asv/vision/circular_matcher.h"
+#include "asv/vision/egomotion.h"
+#include "asv/vision/features.h"
+#include "asv/vision/stereo_matcher.h"
+
+namespace asv::vision {
+
+struct OdometryOptions {
+  FeatureOptions features;
+  StereoMatchOptions stereo;
+  CircularMatchOptions circular;
+  DescriptorMatchOptions reloc_matching;
+  EgomotionOptions egomotion;
+  // Disparity noise for the per-point depth sigma (pixels) and the smallest
+  // disparity a point may have to be used (pixels; smaller is too far to help).
+  double disparity_sigma_px = 0.5;
+  double min_disparity_px = 1.0;
+  // Keyframe policy (see the file comment).
+  int keyframe_min_inliers = 120;
+  int keyframe_max_frames = 1000000;
+  // Relocalisation needs at least this many inliers (more than tracking: the
+  // whole-image matching admits more outliers).
+  int reloc_min_inliers = 15;
+  bool enable_relocalisation = true;
+
+  Status Validate() const;
+};
+
+enum class OdometryMode {
+  kInitialised,   // first usable frame: it became the keyframe, no motion
+  kTracked,       // circular matching against the keyframe
+  kRelocalised,   // descriptor matching against the keyframe after tracking failed
+  kLost,          // neither worked (blank, textureless or unrelated frame)
+};
+const char* ToString(OdometryMode m);
+
+struct OdometryTimings {
+  double features_ms = 0.0;
+  double matching_ms = 0.0;       // circular + stereo + reloc descriptor matching
+  double egomotion_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+struct OdometryStep {
+  OdometryMode mode = OdometryMode::kLost;
+  // Keyframe this frame was measured against, and the motion estimate:
+  // p_C = T_C_Ckf * p_Ckf. Valid for kTracked / kRelocalised.
+  int keyframe_id = -1;
+  EgomotionSummary egomotion;
+  // True when this frame became the new keyframe (id = new_keyframe_id).
+  bool new_keyframe = false;
+  int new_keyframe_id = -1;
+  int num_features_left = 0;
+  int num_circular_matches = 0;
+  int num_reloc_matches = 0;
+  // Inlier points of this frame triangulated from its own stereo pair (frame C).
+  std::vector<Eigen::Vector3d> inlier_points_C;
+  OdometryTimings timings;
+};
+
+class StereoOdometry {
+ public:
+  // Precondition: rig.Validate() and options.Validate() are ok.
+  StereoOdometry(const StereoRig& rig, const OdometryOptions& options);
+  ~StereoOdometry();
+  StereoOdometry(StereoOdometry&&) noexcept;
+  StereoOdometry& operator=(StereoOdometry&&) noexcept;
+
+  // One rectified pair (CV_8UC1, rig size). InvalidInput on a wrong image; a
+  // frame without texture is not an error: it returns mode kLost.
+  Result<OdometryStep> Process(const cv::Mat& left, const cv::Mat& right);
+
+  const StereoRig& rig() const { return rig_; }
+  bool has_keyframe() const;
+
+ private:
+  struct Keyframe;
+  StereoRig rig_;
+  OdometryOptions options_;
+  std::unique_ptr<Keyframe> keyframe_;
+  int next_keyframe_id_ = 0;
+  int frames_since_keyframe_ = 0;
+  std::optional<Transform> last_T_C_Ckf_;  // motion prior for the next frame
+};
+
+}  // namespace asv::vision

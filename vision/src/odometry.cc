@@ -1,0 +1,210 @@
+// Keyframe-based stereo odometry with relocalisation (see odometry.h).
+#include "asv/vision/odometry.h"
+
+#include <chrono>
+
+#include "asv/vision/triangulation.h"
+
+namespace asv::vision {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+struct StereoOdometry::Keyframe {
+  int id = -1;
+  StereoFeatures features;
+  // points_C[i]: the triangulated point of left feature i (frame C of the
+  // keyframe), nullopt when feature i has no stereo match.
+  std::vector<std::optional<Eigen::Vector3d>> points_C;
+  int num_points = 0;
+};
+
+Status OdometryOptions::Validate() const {
+  ASV_RETURN_IF_ERROR(features.Validate());
+  ASV_RETURN_IF_ERROR(stereo.Validate());
+  ASV_RETURN_IF_ERROR(circular.Validate());
+  ASV_RETURN_IF_ERROR(reloc_matching.Validate());
+  ASV_RETURN_IF_ERROR(egomotion.Validate());
+  if (!(disparity_sigma_px > 0)) return Status::InvalidInput("odometry: disparity_sigma_px must be > 0");
+  if (!(min_disparity_px > 0)) return Status::InvalidInput("odometry: min_disparity_px must be > 0");
+  if (keyframe_min_inliers < 0 || keyframe_max_frames < 1) {
+    return Status::InvalidInput("odometry: keyframe_min_inliers >= 0 and keyframe_max_frames >= 1");
+  }
+  if (reloc_min_inliers < 3) return Status::InvalidInput("odometry: reloc_min_inliers must be >= 3");
+  return Status::Ok();
+}
+
+const char* ToString(OdometryMode m) {
+  switch (m) {
+    case OdometryMode::kInitialised: return "initialised";
+    case OdometryMode::kTracked: return "tracked";
+    case OdometryMode::kRelocalised: return "relocalised";
+    case OdometryMode::kLost: return "lost";
+  }
+  return "unknown";
+}
+
+StereoOdometry::StereoOdometry(const StereoRig& rig, const OdometryOptions& options)
+    : rig_(rig), options_(options) {
+  ASV_CHECK(rig.Validate().ok(), rig.Validate().message());
+  ASV_CHECK(options.Validate().ok(), options.Validate().message());
+}
+StereoOdometry::~StereoOdometry() = default;
+StereoOdometry::StereoOdometry(StereoOdometry&&) noexcept = default;
+StereoOdometry& StereoOdometry::operator=(StereoOdometry&&) noexcept = default;
+
+bool StereoOdometry::has_keyframe() const { return keyframe_ != nullptr; }
+
+Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat& right) {
+  const auto t_start = Clock::now();
+  OdometryStep step;
+  if (left.empty() || right.empty() || left.type() != CV_8UC1 || right.type() != CV_8UC1 ||
+      left.cols != rig_.camera.width || left.rows != rig_.camera.height ||
+      right.size() != left.size()) {
+    return Status::InvalidInput("odometry: images must be CV_8UC1 of the rig's size");
+  }
+  auto feats_or = ExtractStereoFeatures(left, right, options_.features);
+  if (!feats_or.ok()) return feats_or.status();
+  StereoFeatures& cur = feats_or.value();
+  step.num_features_left = static_cast<int>(cur.left.features.size());
+  step.timings.features_ms = MsSince(t_start);
+
+  // Stereo matches of the current frame, computed only when needed (keyframe,
+  // relocalisation).
+  std::vector<std::optional<Eigen::Vector3d>> cur_points;
+  std::vector<Eigen::Vector2d> cur_right;
+  bool have_cur_points = false;
+  int cur_num_points = 0;
+  auto compute_cur_points = [&] {
+    if (have_cur_points) return;
+    const auto t0 = Clock::now();
+    const std::vector<StereoMatch> sm = MatchStereo(cur, options_.stereo);
+    cur_points.assign(cur.left.features.size(), std::nullopt);
+    cur_right.assign(cur.left.features.size(), Eigen::Vector2d::Zero());
+    for (const StereoMatch& m : sm) {
+      const auto tp = TriangulateRectified(rig_, m.uv_left, m.disparity_px, options_.disparity_sigma_px,
+                                           options_.min_disparity_px);
+      if (!tp) continue;
+      cur_points[m.left_index] = tp->p_C0;
+      cur_right[m.left_index] = m.uv_right;
+      ++cur_num_points;
+    }
+    have_cur_points = true;
+    step.timings.matching_ms += MsSince(t0);
+  };
+  auto make_keyframe = [&] {
+    compute_cur_points();
+    auto kf = std::make_unique<Keyframe>();
+    kf->id = next_keyframe_id_++;
+    kf->features = std::move(cur);
+    kf->points_C = std::move(cur_points);
+    kf->num_points = cur_num_points;
+    keyframe_ = std::move(kf);
+    frames_since_keyframe_ = 0;
+    last_T_C_Ckf_ = Transform::Identity();
+    step.new_keyframe = true;
+    step.new_keyframe_id = keyframe_->id;
+  };
+
+  if (keyframe_ == nullptr) {
+    compute_cur_points();
+    if (cur_num_points >= options_.egomotion.min_inliers) {
+      // The first keyframe's stereo points are this frame's output points.
+      for (const auto& p : cur_points) {
+        if (p) step.inlier_points_C.push_back(*p);
+      }
+      make_keyframe();
+      step.mode = OdometryMode::kInitialised;
+    } else {
+      step.mode = OdometryMode::kLost;
+    }
+    step.timings.total_ms = MsSince(t_start);
+    return step;
+  }
+
+  step.keyframe_id = keyframe_->id;
+  // 1. Circular matching against the keyframe.
+  auto t0 = Clock::now();
+  const std::vector<QuadMatch> quads = MatchCircular(keyframe_->features, cur, options_.circular);
+  step.num_circular_matches = static_cast<int>(quads.size());
+  std::vector<MotionCorrespondence> corr;
+  std::vector<int> corr_quad;
+  corr.reserve(quads.size());
+  for (int i = 0; i < static_cast<int>(quads.size()); ++i) {
+    const QuadMatch& q = quads[i];
+    const auto tp = TriangulateRectified(rig_, q.left_prev, q.disparity_prev_px,
+                                         options_.disparity_sigma_px, options_.min_disparity_px);
+    if (!tp) continue;
+    corr.push_back({tp->p_C0, q.left_cur, q.right_cur});
+    corr_quad.push_back(i);
+  }
+  step.timings.matching_ms += MsSince(t0);
+  t0 = Clock::now();
+  const Transform prior = last_T_C_Ckf_.value_or(Transform::Identity());
+  step.egomotion = EstimateEgomotion(corr, rig_, options_.egomotion, &prior);
+  step.timings.egomotion_ms += MsSince(t0);
+
+  if (step.egomotion.IsUsable()) {
+    step.mode = OdometryMode::kTracked;
+    for (int k : step.egomotion.inliers) {
+      const QuadMatch& q = quads[corr_quad[k]];
+      const auto tp = TriangulateRectified(rig_, q.left_cur, q.disparity_cur_px,
+                                           options_.disparity_sigma_px, options_.min_disparity_px);
+      if (tp) step.inlier_points_C.push_back(tp->p_C0);
+    }
+  } else if (options_.enable_relocalisation) {
+    // 2. Relocalisation: whole-image descriptor matching of the current left
+    // image against the keyframe's, no motion prior; 3D from the keyframe's
+    // stereo points, the right observation from the current stereo matches.
+    compute_cur_points();
+    t0 = Clock::now();
+    const std::vector<FeatureMatch> dm =
+        MatchDescriptors(keyframe_->features.left, cur.left, options_.reloc_matching);
+    step.num_reloc_matches = static_cast<int>(dm.size());
+    std::vector<MotionCorrespondence> rc;
+    std::vector<int> rc_cur;
+    for (const FeatureMatch& m : dm) {
+      const auto& p_kf = keyframe_->points_C[m.index_a];
+      if (!p_kf || !cur_points[m.index_b]) continue;
+      rc.push_back({*p_kf, cur.left.features[m.index_b].uv, cur_right[m.index_b]});
+      rc_cur.push_back(m.index_b);
+    }
+    step.timings.matching_ms += MsSince(t0);
+    t0 = Clock::now();
+    EgomotionOptions ro = options_.egomotion;
+    ro.min_inliers = options_.reloc_min_inliers;
+    EgomotionSummary rs = EstimateEgomotion(rc, rig_, ro, nullptr);
+    step.timings.egomotion_ms += MsSince(t0);
+    if (rs.IsUsable()) {
+      step.mode = OdometryMode::kRelocalised;
+      for (int k : rs.inliers) step.inlier_points_C.push_back(*cur_points[rc_cur[k]]);
+      step.egomotion = std::move(rs);
+    } else {
+      step.mode = OdometryMode::kLost;
+      step.egomotion.message += "; relocalisation: " + rs.message;
+    }
+  } else {
+    step.mode = OdometryMode::kLost;
+  }
+
+  ++frames_since_keyframe_;
+  if (step.mode == OdometryMode::kTracked || step.mode == OdometryMode::kRelocalised) {
+    last_T_C_Ckf_ = step.egomotion.T_C_Cref;
+    const bool weak = step.egomotion.num_inliers < options_.keyframe_min_inliers;
+    if (weak || step.mode == OdometryMode::kRelocalised ||
+        frames_since_keyframe_ >= options_.keyframe_max_frames) {
+      compute_cur_points();
+      // Keep the old keyframe if the new one could not be tracked from.
+      if (cur_num_points >= options_.egomotion.min_inliers) make_keyframe();
+    }
+  }
+  step.timings.total_ms = MsSince(t_start);
+  return step;
+}
+
+}  // namespace asv::vision

@@ -1,0 +1,171 @@
+// Pose sources: VO + Kalman filter on synthetic images of a textured plane
+// (exact homographies from a known rig and trajectory), and the mocap noise.
+#include "asv/vision/pose_source.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "asv/core/random.h"
+
+namespace asv::vision {
+namespace {
+
+// A fronto-parallel textured plane at depth kPlaneZ in front of the first left
+// camera (frame P = C at t = 0), rendered into any camera pose by homography.
+constexpr double kPlaneZ = 3.0;        // metres
+constexpr double kTexelM = 0.003;      // metres per texture pixel
+constexpr int kTexSize = 2400;         // texels: a 7.2 m square plane
+
+cv::Mat MakeTexture(std::uint64_t seed) {
+  RandomStream rng(seed);
+  cv::Mat tex(kTexSize, kTexSize, CV_8UC1);
+  for (int y = 0; y < kTexSize; ++y)
+    for (int x = 0; x < kTexSize; ++x) tex.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(rng.UniformInt(0, 255));
+  cv::GaussianBlur(tex, tex, cv::Size(0, 0), 1.5);
+  cv::normalize(tex, tex, 0, 255, cv::NORM_MINMAX);
+  return tex;
+}
+
+// Image of the plane seen by a camera with pose T_C_P (plane frame into camera).
+cv::Mat Render(const cv::Mat& tex, const PinholeCamera& k, const Transform& T_C_P) {
+  const Eigen::Matrix3d R = T_C_P.linear();
+  Eigen::Matrix3d M;
+  M.col(0) = R.col(0);
+  M.col(1) = R.col(1);
+  M.col(2) = R.col(2) * kPlaneZ + T_C_P.translation();
+  Eigen::Matrix3d A;
+  A << kTexelM, 0, -kTexSize / 2.0 * kTexelM, 0, kTexelM, -kTexSize / 2.0 * kTexelM, 0, 0, 1;
+  const Eigen::Matrix3d H = k.K() * M * A;  // texture pixel -> image pixel
+  cv::Mat Hcv(3, 3, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) Hcv.at<double>(r, c) = H(r, c);
+  cv::Mat out;
+  cv::warpPerspective(tex, out, Hcv, cv::Size(k.width, k.height), cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  return out;
+}
+
+// Body trajectory: sideways and slightly forward with a slow yaw, starting at
+// identity (so the body frame at t = 0 is the world frame).
+Transform TruePose(double t) {
+  return PoseFromYaw(Eigen::Vector3d(0.05 * t, -0.2 * t, 0.02 * t), DegToRad(3.0) * t);
+}
+
+PoseSourceInput MakeInput(const cv::Mat& tex, const StereoRig& rig, double t, bool blank) {
+  PoseSourceInput in;
+  in.t_ns = SecondsToNs(t);
+  in.T_W_B_true = TruePose(t);
+  if (blank) {
+    in.left = cv::Mat::zeros(rig.camera.height, rig.camera.width, CV_8UC1);
+    in.right = in.left.clone();
+    return in;
+  }
+  const Transform T_W_C0 = TruePose(0.0) * rig.T_B_C0;  // plane frame P
+  const Transform T_C_P = (*in.T_W_B_true * rig.T_B_C0).inverse() * T_W_C0;
+  const Transform T_C1_C = MakeTransform(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-rig.baseline_m, 0, 0));
+  in.left = Render(tex, rig.camera, T_C_P);
+  in.right = Render(tex, rig.camera, T_C1_C * T_C_P);
+  return in;
+}
+
+TEST(VoPoseSource, TracksASyntheticPlaneAndFlagsBlankFramesAsDegraded) {
+  const StereoRig rig = StereoRig::Default();
+  const cv::Mat tex = MakeTexture(3);
+  VoPoseSourceOptions o;
+  VoPoseSource vo(rig, o);
+  const double dt = 1.0 / 15.0;
+  int degraded = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double t = k * dt;
+    const bool blank = k >= 15 && k < 20;  // a third of a second without images
+    auto est = vo.Update(MakeInput(tex, rig, t, blank));
+    ASSERT_TRUE(est.ok()) << est.status().message();
+    const double err = (est->T_W_B.translation() - TruePose(t).translation()).norm();
+    if (blank) {
+      EXPECT_TRUE(est->degraded) << k;
+      EXPECT_EQ(est->mode, "lost");
+      ++degraded;
+    } else {
+      EXPECT_FALSE(est->degraded) << k << " " << est->mode;
+      // Exact images of a plane at 3 m: the error is sub-pixel feature noise
+      // (~0.1 px at f = 806 px, 3 m: a fraction of a mm per frame) accumulated
+      // over keyframes; 1 cm bounds it with margin.
+      EXPECT_LT(err, 0.01) << k << " " << est->mode;
+      EXPECT_LT(RadToDeg(RotationAngle(est->T_W_B.inverse() * TruePose(t))), 0.2) << k;
+      EXPECT_FALSE(est->points_W.empty());
+      // Triangulated inliers lie on the plane (world x = 3 m ahead of the start).
+      int off_plane = 0;
+      for (const auto& p : est->points_W) off_plane += std::abs(p.x() - kPlaneZ) > 0.1 ? 1 : 0;
+      // A stereo mismatch repeated identically at both frames of a circle is
+      // consistent with the motion and cannot be rejected by it; a few per cent
+      // of such points are allowed (the grid's inlier counts filter them).
+      EXPECT_LE(off_plane, static_cast<int>(est->points_W.size()) / 50)
+          << k << " " << est->mode << " of " << est->points_W.size();
+    }
+  }
+  EXPECT_EQ(degraded, 5);
+  EXPECT_EQ(vo.vo_failures(), 5);
+}
+
+TEST(MocapPoseSource, NoiseHasTheConfiguredStatisticsAndRepeatsWithTheSeed) {
+  MocapPoseSourceOptions o;
+  o.seed = 42;
+  o.position_sigma_m = 0.01;
+  o.rotation_sigma_rad = 0.005;
+  MocapPoseSource a(o), b(o);
+  const Transform T = PoseFromYaw({1, 2, 3}, 0.7);
+  const int n = 20000;
+  Eigen::Vector3d sum_p = Eigen::Vector3d::Zero(), sum_p2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum_r2 = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    PoseSourceInput in;
+    in.t_ns = i;
+    in.T_W_B_true = T;
+    const auto ea = a.Update(in);
+    const auto eb = b.Update(in);
+    ASSERT_TRUE(ea.ok());
+    ASSERT_TRUE(ea->T_W_B.isApprox(eb->T_W_B, 0.0));
+    const Eigen::Vector3d dp = ea->T_W_B.translation() - T.translation();
+    const Eigen::Vector3d dr = QuatLog(Eigen::Quaterniond(Eigen::Matrix3d(T.linear())).conjugate() *
+                                       Eigen::Quaterniond(Eigen::Matrix3d(ea->T_W_B.linear())));
+    sum_p += dp;
+    sum_p2 += dp.cwiseProduct(dp);
+    sum_r2 += dr.cwiseProduct(dr);
+  }
+  // Standard error of the mean: sigma / sqrt(n) = 7e-5 m; of the variance
+  // estimate: sigma^2 sqrt(2 / n) = 1 %. Bounds at about 4 standard errors.
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(sum_p[i] / n, 0.0, 3e-4);
+    EXPECT_NEAR(std::sqrt(sum_p2[i] / n), 0.01, 0.01 * 0.03);
+    EXPECT_NEAR(std::sqrt(sum_r2[i] / n), 0.005, 0.005 * 0.03);
+  }
+  // A different seed gives a different stream.
+  o.seed = 43;
+  MocapPoseSource c(o);
+  PoseSourceInput in;
+  in.T_W_B_true = T;
+  MocapPoseSource d(MocapPoseSourceOptions{.seed = 42, .position_sigma_m = 0.01, .rotation_sigma_rad = 0.005});
+  EXPECT_FALSE(c.Update(in)->T_W_B.isApprox(d.Update(in)->T_W_B, 1e-12));
+}
+
+TEST(MocapPoseSource, FrameWithoutGroundTruthIsInvalidInput) {
+  MocapPoseSource m(MocapPoseSourceOptions{});
+  const auto r = m.Update(PoseSourceInput{});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidInput);
+}
+
+TEST(MakePoseSource, BuildsBothByNameAndRejectsOthers) {
+  const StereoRig rig = StereoRig::Default();
+  auto vo = MakePoseSource("vo", rig, VoPoseSourceOptions{}, MocapPoseSourceOptions{});
+  ASSERT_TRUE(vo.ok());
+  EXPECT_EQ((*vo)->name(), "vo");
+  auto mc = MakePoseSource("mocap", rig, VoPoseSourceOptions{}, MocapPoseSourceOptions{});
+  ASSERT_TRUE(mc.ok());
+  EXPECT_EQ((*mc)->name(), "mocap");
+  EXPECT_FALSE(MakePoseSource("gps", rig, VoPoseSourceOptions{}, MocapPoseSourceOptions{}).ok());
+}
+
+}  // namespace
+}  // namespace asv::vision
