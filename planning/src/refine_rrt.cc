@@ -152,10 +152,17 @@ RefineResult RefineRrt(RrtSolver& solver, const ValidityChecker& checker, const 
   Points partial;
   double partial_distance = std::numeric_limits<double>::infinity();
   std::string partial_message;
+  // No path can cost less than this: reaching it ends the refinement early.
+  const double lower_bound = cost.LowerBound(start.p, goal.p);
+  bool at_lower_bound = false;
   // Algorithm 1: while time < timeout and not preempted and pathCost >= threshold.
   while (true) {
     sum.termination = stop.Check(best_cost);
     if (sum.termination != StopReason::kNone) break;
+    if (best_cost <= lower_bound * (1.0 + 1e-12)) {
+      at_lower_bound = true;
+      break;
+    }
     if (options.max_solves > 0 && sum.solves >= options.max_solves) break;
     if (!best.empty() && solver.Anytime()) break;  // it already had the whole budget
     SolveResult r = solver.Solve(start.p, goal.p, stop, rng.engine()());
@@ -167,12 +174,13 @@ RefineResult RefineRrt(RrtSolver& solver, const ValidityChecker& checker, const 
       return out;
     }
     if (r.status == SolveStatus::kExact) {
+      if (best.empty()) {
+        // The first feasible path exists now (before its shortcutting).
+        sum.time_to_first_solution_s = elapsed();
+        sum.first_solution_cost = cost.Evaluate(r.points).total;
+      }
       Points pts = ShortcutPath(r.points, checker, cost, options.shortcut_attempts, rng, stop);
       const double c = cost.Evaluate(pts).total;
-      if (best.empty()) {
-        sum.time_to_first_solution_s = elapsed();
-        sum.first_solution_cost = c;
-      }
       if (c < best_cost) {
         best = std::move(pts);
         best_cost = c;
@@ -199,7 +207,9 @@ RefineResult RefineRrt(RrtSolver& solver, const ValidityChecker& checker, const 
     out.path = MakePath(best, start.yaw_rad, goal.yaw_rad);
     sum.cost = cost.Evaluate(best);
     sum.message = fmt::format("{} solve(s), {} improvement(s); stopped: {}", sum.solves,
-                              sum.improvements, StopReasonName(sum.termination));
+                              sum.improvements,
+                              at_lower_bound ? "the straight-line lower bound was reached"
+                                             : StopReasonName(sum.termination));
     return out;
   }
   sum.status = SolveStatus::kPartial;

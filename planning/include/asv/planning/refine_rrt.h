@@ -33,12 +33,16 @@ struct RefineOptions {
 // Ceres-Summary-style account of one Refine_RRT call.
 struct RefineSummary {
   SolveStatus status = SolveStatus::kPartial;
-  StopReason termination = StopReason::kNone;  // kNone: hit max_solves or a one-shot planner finished
+  // kNone: max_solves reached, an anytime planner returned, or the path reached
+  // the straight-line lower bound (no cheaper path exists; see message).
+  StopReason termination = StopReason::kNone;
   std::string message;
   int solves = 0;          // solveRRT calls
   int improvements = 0;    // times the kept path got cheaper
-  double time_to_first_solution_s = -1.0;  // wall clock; -1 when no exact path
-  double first_solution_cost = 0.0;
+  // Wall clock from the call to the first feasible (exact) path, as solveRRT
+  // returned it, before shortcutting; -1 when no exact path was found.
+  double time_to_first_solution_s = -1.0;
+  double first_solution_cost = 0.0;  // of that raw path
   double total_time_s = 0.0;
   CostTerms cost;          // of the returned path
   bool usable() const { return status == SolveStatus::kExact || status == SolveStatus::kPartial; }
