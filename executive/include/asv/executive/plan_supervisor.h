@@ -1,0 +1,124 @@
+// The plan supervisor (PS, paper section 1 and Fig. 3): executes each
+// macro-action of the task planner's plan as a sequence of micro-actions whose
+// geometry comes from the path planner (Refine_RRT on the current voxel map)
+// and whose motion comes from the trajectory supervisor (quintic polynomials),
+// streamed as references to the vehicle at the control rate in the controller
+// mode each micro-action needs. On a micro-action failure it first asks the
+// path planner for another path (a second query with a fresh seed and a larger
+// budget) and then reports the failure to the task planner, which selects
+// another method. While a path is flown it monitors the path against the map
+// after every map update (obstacle on the path: q_obs, d_obs, t_ttc) and
+// applies the Brake / Escape / Replan policy of section 1.2 (Fig. 4, Algorithm
+// 2). In teleoperation it forwards the user's velocities after checking them
+// against the map. Results go back to the task planner.
+//
+// Determinism: planning budgets are wall-clock timeouts, but every query is
+// also bounded by a number of solves, and the timeouts are set so that the
+// solve bound ends the query first on this machine; with a seed the plans are
+// then repeatable. Frames: world W, metres, seconds, radians.
+// Single-threaded: call from the closed-loop thread.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "asv/core/geometry.h"
+#include "asv/core/time.h"
+#include "asv/core/vehicle_interface.h"
+#include "asv/core/waypoint.h"
+#include "asv/executive/events.h"
+#include "asv/executive/task_planner.h"
+
+namespace asv::mapping {
+class VoxelGrid;
+}
+
+namespace asv::executive {
+
+struct PlanSupervisorOptions {
+  double speed_min_mps = 0.1;  // the mission's speed range (cautious flights use the minimum)
+  double speed_max_mps = 0.3;
+  double max_acc_mps2 = 0.3;
+  double max_yaw_rate = 0.5;   // rad/s
+  // Path planning budget per query (wall clock) and bound on solves (determinism).
+  double plan_timeout_s = 2.0;
+  int plan_max_solves = 3;
+  double vehicle_radius_m = 0.367;   // half diagonal of the 0.50 x 0.50 footprint plus margin
+  double min_distance_m = 0.10;      // free-flight clearance beyond the radius
+  double approach_min_distance_m = 0.05;
+  // Path monitor: an obstacle closer than this to the remaining path is "on the
+  // path" (the planner's clearance less one map cube, so a path planned on the
+  // same map is not flagged by sampling differences).
+  double monitor_clearance_m = 0.367;
+  double brake_time_s = 1.0;   // T_b
+  double escape_time_s = 4.0;  // T_e
+  double goal_tolerance_m = 0.15;
+  double yaw_tolerance_rad = 0.15;
+  double settle_timeout_s = 5.0;  // after a trajectory ends, time allowed to reach its end
+  double hover_s = 2.0;
+  double observe_s = 3.0;
+  double take_off_height_m = 1.0;
+  double contact_force_N = 2.0;
+  std::uint64_t seed = 1;
+  Status Validate() const;
+};
+
+struct MacroResult {
+  int action_id = 0;
+  bool success = false;
+  std::string message;
+};
+
+// Figures of one run (names as in the paper and report.json).
+struct SupervisorStats {
+  double tp_s = 0.0;    // planning before the first motion (wall clock)
+  double tr_s = 0.0;    // replanning in flight (wall clock)
+  double tpp_s = 0.0;   // all path planning (wall clock)
+  double tm_s = 0.0;    // all trajectory generation (wall clock)
+  int nr = 0;           // replanning episodes
+  int n_brake = 0;
+  int n_escape = 0;
+  int plans = 0;
+  bool moved = false;
+  std::vector<Path> planned_paths;                 // every path handed to the trajectory supervisor
+  std::vector<Eigen::Vector3d> replan_points;      // where reactions were decided
+};
+
+class PlanSupervisor {
+ public:
+  // `grid`, `vehicle` and `log` must outlive the supervisor; `bounds` is the
+  // scenario's search space.
+  PlanSupervisor(const mapping::VoxelGrid* grid, const Aabb& bounds, VehicleInterface* vehicle, EventLog* log,
+                 const PlanSupervisorOptions& options);
+  ~PlanSupervisor();
+
+  void Start(SimTimeNs t, const MacroAction& action);
+  // Stops the running macro-action: brake to a hover where the vehicle is.
+  void Cancel(SimTimeNs t, const std::string& why);
+  void SetTeleop(SimTimeNs t, bool on);
+  // Teleoperation command: v_W (m/s) and yaw rate (rad/s).
+  void SetTeleopVelocity(const Eigen::Vector4d& v);
+  void SetSpeedLimits(double vmin, double vmax);
+  // Path monitor: call after every map update.
+  void OnMapUpdated(SimTimeNs t);
+  // One control tick: sends the reference; returns the result of the running
+  // macro-action when it ends.
+  std::optional<MacroResult> Step(SimTimeNs t);
+
+  bool busy() const;
+  const SupervisorStats& stats() const;
+  // The path being flown (for drawing), empty when none.
+  Path current_path() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace asv::executive
