@@ -27,8 +27,9 @@ struct CircularMatchOptions {
   // Expected image motion of the left features from prev to cur (pixels), e.g.
   // from a motion prediction; zero when unknown.
   Eigen::Vector2d prior_flow_px = Eigen::Vector2d::Zero();
-  // Each leg keeps its best candidate only when its SAD is at most this.
-  int max_distance = 2600;
+  // Each leg keeps its best candidate only when its SAD is at most this, and the
+  // patch found at each refined position too (see StereoMatchOptions).
+  int max_distance = 1000;
   // The circle closes when the returned prev-left feature lies within this of
   // the starting one (pixels); 0 requires the very same feature.
   double closure_tolerance_px = 1.5;

@@ -9,6 +9,8 @@
 #include <opencv2/core/mat.hpp>
 
 #include "asv/core/status.h"
+#include "asv/vision/features.h"
+#include "asv/vision/stereo_matcher.h"
 
 namespace asv::vision {
 
@@ -45,5 +47,12 @@ struct SparseDisparity {
 };
 Result<DisparityErrorStats> EvaluateSparseDisparity(const std::vector<SparseDisparity>& matches,
                                                     const DisparityTruth& truth);
+
+// The detector and matcher settings of the sparse accuracy evaluation (issue 3,
+// acceptance 1; `asv eval stereo`): denser features than the VO defaults and
+// strict distinctiveness, since the evaluation scores every reported match.
+// The disparity range is left to the caller.
+FeatureOptions SparseEvalFeatureOptions();
+StereoMatchOptions SparseEvalMatchOptions();
 
 }  // namespace asv::vision

@@ -13,20 +13,37 @@
 namespace asv::vision {
 
 struct StereoMatchOptions {
+  // kDense: each left feature is compared with the descriptor at EVERY integer
+  // disparity of its row in the right image (block matching at the feature; the
+  // accurate mode, about 2 * (max - min disparity) descriptor samplings per
+  // feature). kFeatures: only against right-image features (libviso2's mode;
+  // faster, but misses matches whose right corner was not detected).
+  enum class Search { kDense, kFeatures };
+  Search search = Search::kDense;
   // Candidates in the right image may lie this many rows off the left feature's
   // row (detector jitter); the final right position is refined on the left row.
   int row_tolerance_px = 1;
   // Disparity d = u_left - u_right, pixels, searched in [min, max].
   double min_disparity_px = 0.5;
   double max_disparity_px = 128.0;
-  // A match is kept only when its SAD is at most this (0..255*64) ...
-  int max_distance = 2400;
-  // ... and the second best candidate is at least this factor worse
-  // (libviso2-free distinctiveness test; 1.0 disables it).
-  double min_ratio = 1.0;
+  // A match is kept only when its SAD is at most this (0..255*64; about 15 grey
+  // levels of Sobel/4 per byte: correct matches on real images stay below it,
+  // unrelated patches of natural texture lie near 1500-3000) ...
+  int max_distance = 1000;
+  // ... and the best candidate more than 1 px away from it is at least this
+  // factor worse (distinctiveness; 1.0 disables it).
+  double min_ratio = 1.1;
   // Left-right check: the best left feature for the chosen right feature must be
   // the one we started from.
   bool left_right_check = true;
+  // Dense mode: the left column found back may differ by this many pixels.
+  int left_right_tolerance_px = 1;
+  // Dense mode: the patches this many pixels left, right, above and below the
+  // feature must find their least SAD within 1 px of the feature's disparity
+  // (searched over +-3 px; 8 px puts the shifted patch, radius 5 plus the Sobel
+  // support, clear of an edge the feature sits on); rejects features near depth discontinuities, where
+  // the patch straddles two surfaces. 0 disables the check.
+  int neighbour_check_px = 8;
   // Sub-pixel disparity by a parabola through the SAD at d-1, d, d+1.
   bool subpixel = true;
 
@@ -35,7 +52,7 @@ struct StereoMatchOptions {
 
 struct StereoMatch {
   int left_index = -1;   // into StereoFeatures::left.features
-  int right_index = -1;  // into StereoFeatures::right.features
+  int right_index = -1;  // into StereoFeatures::right.features; -1 in dense mode
   Eigen::Vector2d uv_left = Eigen::Vector2d::Zero();   // rectified pixels
   Eigen::Vector2d uv_right = Eigen::Vector2d::Zero();  // same row as uv_left
   double disparity_px = 0.0;  // uv_left.x() - uv_right.x() > 0

@@ -1,0 +1,85 @@
+// Stereo matching on rectified rows: a fronto-parallel textured plane with a
+// known disparity, and the bucketing of the detector.
+#include "asv/vision/stereo_matcher.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "asv/vision/features.h"
+#include "stereo_matcher_testdata.h"
+
+namespace asv::vision {
+namespace {
+
+// A pure horizontal shift: every match must report the shift. The SAD parabola
+// is exact for a half-pixel shift by symmetry and biased towards integers by at
+// most about a quarter pixel elsewhere ("pixel locking"), hence 0.3 px.
+class StereoMatchOnPlane : public ::testing::TestWithParam<double> {};
+
+TEST_P(StereoMatchOnPlane, RecoversTheDisparityOfAShiftedTexture) {
+  const double disparity = GetParam();
+  const cv::Mat left = testing::RandomTexture(320, 240, 7);
+  const cv::Mat right = testing::Shift(left, disparity, 0.0);
+  auto f = ExtractStereoFeatures(left, right, FeatureOptions{});
+  ASSERT_TRUE(f.ok()) << f.status().ToString();
+  for (auto search : {StereoMatchOptions::Search::kDense, StereoMatchOptions::Search::kFeatures}) {
+    StereoMatchOptions o;
+    o.search = search;
+    o.max_disparity_px = 40.0;
+    const auto matches = MatchStereo(*f, o);
+    // At least a third of the features (the rest lose the texture at the left
+    // border or fail the distinctiveness tests) is a low bar for an exact shift.
+    EXPECT_GT(matches.size(), f->left.features.size() / 3);
+    for (const StereoMatch& m : matches) {
+      EXPECT_NEAR(m.disparity_px, disparity, 0.3) << "at " << m.uv_left.transpose();
+      EXPECT_DOUBLE_EQ(m.uv_right.y(), m.uv_left.y());
+      EXPECT_NEAR(m.uv_left.x() - m.uv_right.x(), m.disparity_px, 1e-12);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shifts, StereoMatchOnPlane, ::testing::Values(9.0, 9.5, 23.25));
+
+TEST(StereoMatch, FindsNothingOutsideTheDisparityRange) {
+  const cv::Mat left = testing::RandomTexture(320, 240, 11);
+  const cv::Mat right = testing::Shift(left, 30.0, 0.0);
+  auto f = ExtractStereoFeatures(left, right, FeatureOptions{});
+  ASSERT_TRUE(f.ok());
+  StereoMatchOptions o;
+  o.max_disparity_px = 20.0;  // the true 30 px lies outside: any match is wrong
+  const auto matches = MatchStereo(*f, o);
+  // The texture never repeats, so wrong matches must fail the distinctiveness,
+  // left-right and neighbour checks; allow a handful of accidental agreements.
+  EXPECT_LT(matches.size(), f->left.features.size() / 50 + 1);
+}
+
+TEST(Features, BucketingKeepsAtMostTheBudgetPerCellAndCoversTheImage) {
+  const cv::Mat img = testing::RandomTexture(320, 240, 3);
+  FeatureOptions o;
+  o.bucket_width_px = o.bucket_height_px = 40;
+  o.max_per_bucket = 5;
+  auto f = ExtractFeatures(img, o);
+  ASSERT_TRUE(f.ok());
+  std::vector<int> count(8 * 6, 0);
+  for (const Feature& p : f->features) {
+    EXPECT_GE(p.u, o.border_px);
+    EXPECT_LT(p.u, 320 - o.border_px);
+    EXPECT_LE((p.uv - Eigen::Vector2d(p.u, p.v)).cwiseAbs().maxCoeff(), 1.0);
+    ++count[(p.v / 40) * 8 + p.u / 40];
+  }
+  for (int c : count) {
+    EXPECT_LE(c, 5);
+    EXPECT_GE(c, 1);  // random texture has corners in every 40 x 40 cell
+  }
+  EXPECT_EQ(f->descriptors.size(), f->features.size());
+}
+
+TEST(Features, RejectsColourAndTinyImages) {
+  EXPECT_FALSE(ExtractFeatures(cv::Mat(100, 100, CV_8UC3, cv::Scalar(0)), FeatureOptions{}).ok());
+  EXPECT_FALSE(ExtractFeatures(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)), FeatureOptions{}).ok());
+  EXPECT_FALSE(ExtractFeatures(cv::Mat(), FeatureOptions{}).ok());
+}
+
+}  // namespace
+}  // namespace asv::vision
