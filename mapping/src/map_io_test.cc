@@ -131,12 +131,13 @@ TEST(MapIo, RealScanOccupiedCubesAgreeWithOctoMap) {
   const InsertStats st = g.InsertPoints(pts, Vector3d::Zero(), 0, 0.0);
   EXPECT_EQ(st.skipped_range + st.skipped_nonfinite, 0u);
   OctoMapBaseline om(0.1, -1.0);
-  om.InsertPointCloud(pts, Vector3d::Zero());
+  const double om_ms = om.InsertPointCloud(pts, Vector3d::Zero());
   const std::set<Key> a = Occupied(g), b = ToSet(om.OccupiedCubes());
   std::size_t both = 0;
   for (const Key& k : a) both += b.count(k);
   const double agreement = static_cast<double>(both) / static_cast<double>(a.size() + b.size() - both);
-  std::printf("scan.dat: ours %zu, octomap %zu, agreement %.5f\n", a.size(), b.size(), agreement);
+  std::printf("scan.dat: ours %zu cubes in %.1f ms, octomap %zu in %.1f ms, agreement %.5f\n", a.size(), st.time_ms,
+              b.size(), om_ms, agreement);
   // Differences can only come from OctoMap's float coordinates at cube borders.
   EXPECT_GE(agreement, 0.99);
   fs::remove_all(dir);

@@ -211,12 +211,18 @@ struct VoxelGrid::Impl {
     return ci.x() >= -lim && ci.x() < lim && ci.y() >= -lim && ci.y() < lim && ci.z() >= -lim && ci.z() < lim;
   }
 
-  // Returns false when p is outside the index range.
+  // floor() for |x| < 2^31 without a libm call (the x86-64 baseline has no roundsd).
+  static int FastFloor(double x) {
+    const int i = static_cast<int>(x);
+    return i - (x < static_cast<double>(i));
+  }
+
+  // Returns false when p is outside the index range (or not finite).
   bool Index(const Eigen::Vector3d& p, Eigen::Vector3i* ci) const {
-    const double x = std::floor(p.x() * inv_res), y = std::floor(p.y() * inv_res), z = std::floor(p.z() * inv_res);
+    const double x = p.x() * inv_res, y = p.y() * inv_res, z = p.z() * inv_res;
     const double lim = static_cast<double>(kIndexLimit);
     if (!(x >= -lim && x < lim && y >= -lim && y < lim && z >= -lim && z < lim)) return false;
-    *ci = Eigen::Vector3i(static_cast<int>(x), static_cast<int>(y), static_cast<int>(z));
+    *ci = Eigen::Vector3i(FastFloor(x), FastFloor(y), FastFloor(z));
     return true;
   }
   Eigen::Vector3d Center(const Eigen::Vector3i& ci) const { return (ci.cast<double>().array() + 0.5) * res; }
@@ -254,8 +260,8 @@ struct VoxelGrid::Impl {
   std::uint32_t EncodeCam(const Eigen::Vector3d& offset) const {
     std::uint32_t v = 0;
     for (int a = 0; a < 3; ++a) {
-      const double q = std::clamp(std::round(offset[a] / cam_quantum), -511.0, 511.0);
-      v |= static_cast<std::uint32_t>(static_cast<int>(q) + 512) << (10 * a);
+      const double q = std::clamp(offset[a] / cam_quantum, -511.0, 511.0);
+      v |= static_cast<std::uint32_t>(FastFloor(q + 0.5) + 512) << (10 * a);
     }
     return v;
   }
@@ -335,16 +341,30 @@ struct VoxelGrid::Impl {
         t_max[i] = std::numeric_limits<double>::infinity();
       }
     }
-    Eigen::Vector3i c = ca;
+    // Scalar state: this loop is the hot path of ray clearing.
+    int x = ca.x(), y = ca.y(), z = ca.z();
+    const int sx = step[0], sy = step[1], sz = step[2];
+    double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+    const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
     // Bounded by the Manhattan distance between the end cubes (guards against rounding).
     int n = (cb - ca).cwiseAbs().sum();
-    while (n-- > 0 && c != cb) {
-      f(c);
-      int axis = 0;
-      if (t_max[1] < t_max[axis]) axis = 1;
-      if (t_max[2] < t_max[axis]) axis = 2;
-      c[axis] += step[axis];
-      t_max[axis] += t_delta[axis];
+    while (n-- > 0 && (x != cb.x() || y != cb.y() || z != cb.z())) {
+      f(x, y, z);
+      if (tx < ty) {
+        if (tx < tz) {
+          x += sx;
+          tx += dx;
+        } else {
+          z += sz;
+          tz += dz;
+        }
+      } else if (ty < tz) {
+        y += sy;
+        ty += dy;
+      } else {
+        z += sz;
+        tz += dz;
+      }
     }
     return true;
   }
@@ -494,17 +514,22 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
     for (std::size_t k = 0; k < n_end; ++k) {
       const Eigen::Vector3d end = points_W[m.marked_point[k]];
       cache = nullptr;
-      m.Traverse(origin_W, end, [&](const Eigen::Vector3i& ci) {
-        const Eigen::Vector3i bi = BrickOf(ci);
-        if (!cache || bi != cache_index) {
-          cache = m.GetBrick(bi);
-          cache_index = bi;
+      int bx = 0, by = 0, bz = 0;
+      m.Traverse(origin_W, end, [&](int x, int y, int z) {
+        if (!cache || (x >> kBrickBits) != bx || (y >> kBrickBits) != by || (z >> kBrickBits) != bz) {
+          bx = x >> kBrickBits;
+          by = y >> kBrickBits;
+          bz = z >> kBrickBits;
+          cache = m.GetBrick(Eigen::Vector3i(bx, by, bz));
         }
-        std::uint8_t* c = cache->data + LocalIndex(ci) * kCubeBytes;
+        std::uint8_t* c =
+            cache->data + ((x & 7) | ((y & 7) << kBrickBits) | ((z & 7) << (2 * kBrickBits))) * kCubeBytes;
         if (c[0] & (kEndMark | kRayMark)) return;
         c[0] |= kRayMark;
         m.marked.push_back(c);
-        m.ClearCrossed(c, ci);
+        if ((c[0] & kStateMask) != static_cast<std::uint8_t>(CellState::kFree) || !(c[0] & kObserved)) {
+          m.ClearCrossed(c, Eigen::Vector3i(x, y, z));
+        }
       });
     }
   }
@@ -555,7 +580,8 @@ void VoxelGrid::MarkTarget(const Eigen::Vector3d& target_W, const std::vector<Ei
   m.ChangeState(tc, ti, CellState::kTarget);
   for (const Eigen::Vector3d& v : viewpoints_W) {
     if (!v.allFinite()) continue;
-    m.Traverse(v, target_W, [&](const Eigen::Vector3i& ci) {
+    m.Traverse(v, target_W, [&](int x, int y, int z) {
+      const Eigen::Vector3i ci(x, y, z);
       std::uint8_t* c = m.Get(ci);
       c[0] |= kObserved;
       m.ChangeState(c, ci, CellState::kIgnored);

@@ -1,0 +1,45 @@
+// Mapping benchmark (issue 4, acceptance 4), shared by `asv bench map` and
+// bench/map_bench.cc: the voxel grid side by side with OctoMap on the same
+// depth-camera cloud (indoor-test1, the paper's 752 x 480 camera, analytic ray
+// casts), at 0.1 m with rays to 10 m.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "asv/core/status.h"
+
+namespace asv::bench {
+
+struct DepthCloud {
+  std::vector<Eigen::Vector3d> points_W;  // world frame, metres
+  Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();  // camera centre
+};
+
+// Every stride-th pixel (in u and v) of the default rig's left camera
+// (StereoRig::Default: 752 x 480, ~50 deg) in indoor-test1, camera at the
+// mission start (0.4, 0.4, 0.5) looking at yaw 45 deg (across the room), depth
+// by Scenario::Raycast; pixels with no hit within max_range_m are dropped.
+// stride 1: ~361k points; stride 4: ~22k.
+Result<DepthCloud> MakeIndoorDepthCloud(int stride, double max_range_m);
+
+struct MapBenchFigures {
+  std::size_t points = 0;
+  double asv_ms = 0.0;          // InsertPoints with ray clearing (distance field deferred), median
+  double asv_esdf_ms = 0.0;     // the deferred distance-field update after that insert, median
+  double octomap_ms = 0.0;      // OcTree::insertPointCloud, median
+  double speedup = 0.0;         // octomap_ms / asv_ms
+  double asv_endpoint_mpts = 0.0;      // endpoint-only insertion, million points per second
+  double octomap_endpoint_mpts = 0.0;  // OctoMap's updateNode loop, million points per second
+  double query_ns = 0.0;        // DistanceToObstacle per call, random points in the room
+  double bytes_per_cube = 0.0;  // MemoryBytes / NumCubes after the insert
+  std::size_t octomap_bytes = 0, asv_bytes = 0;
+  int repetitions = 0;
+};
+
+// Runs each figure `repetitions` times on fresh maps and reports medians.
+Result<MapBenchFigures> MeasureMap(int stride, int repetitions);
+
+}  // namespace asv::bench

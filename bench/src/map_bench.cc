@@ -1,0 +1,120 @@
+// Mapping benchmark shared by `asv bench map` and bench/map_bench.cc (see map_bench.h).
+#include "asv/bench/map_bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "asv/core/camera.h"
+#include "asv/core/pose.h"
+#include "asv/core/random.h"
+#include "asv/core/scenario_catalog.h"
+#include "asv/mapping/octomap_baseline.h"
+#include "asv/mapping/voxel_grid.h"
+
+namespace asv::bench {
+
+Result<DepthCloud> MakeIndoorDepthCloud(int stride, double max_range_m) {
+  if (stride < 1) return Status::InvalidInput("stride must be >= 1");
+  auto sc = ResolveScenario("indoor-test1");
+  if (!sc.ok()) return sc.status();
+  const StereoRig rig = StereoRig::Default();
+  const Transform T_W_B = PoseFromYaw(Eigen::Vector3d(0.4, 0.4, 0.5), DegToRad(45.0));
+  const Transform T_W_C = T_W_B * rig.T_B_C0;
+  DepthCloud out;
+  out.origin_W = T_W_C.translation();
+  const PinholeCamera& cam = rig.camera;
+  out.points_W.reserve(static_cast<std::size_t>(cam.width / stride + 1) * (cam.height / stride + 1));
+  for (int v = 0; v < cam.height; v += stride) {
+    for (int u = 0; u < cam.width; u += stride) {
+      const Eigen::Vector3d d_C = cam.Backproject(Eigen::Vector2d(u, v), 1.0).normalized();
+      const Eigen::Vector3d d_W = T_W_C.linear() * d_C;
+      const auto t = sc->Raycast(out.origin_W, d_W, max_range_m);
+      if (t) out.points_W.push_back(out.origin_W + *t * d_W);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+mapping::VoxelGridOptions GridOptions() {
+  mapping::VoxelGridOptions o;
+  o.resolution_m = 0.1;
+  o.max_range_m = 10.0;
+  o.update_distance_field = false;  // measured separately (asv_esdf_ms)
+  return o;
+}
+
+}  // namespace
+
+Result<MapBenchFigures> MeasureMap(int stride, int repetitions) {
+  if (repetitions < 1) return Status::InvalidInput("repetitions must be >= 1");
+  auto cloud = MakeIndoorDepthCloud(stride, 10.0);
+  if (!cloud.ok()) return cloud.status();
+  const auto& pts = cloud->points_W;
+  MapBenchFigures f;
+  f.points = pts.size();
+  f.repetitions = repetitions;
+  std::vector<double> asv, esdf, om, asv_ep, om_ep;
+  for (int r = 0; r < repetitions; ++r) {
+    {
+      mapping::VoxelGrid g(GridOptions());
+      asv.push_back(g.InsertPoints(pts, cloud->origin_W, 0, 0.0).time_ms);
+      const auto t0 = std::chrono::steady_clock::now();
+      g.UpdateDistanceField();
+      esdf.push_back(MsSince(t0));
+      f.bytes_per_cube = static_cast<double>(g.MemoryBytes()) / static_cast<double>(g.NumCubes());
+      f.asv_bytes = g.MemoryBytes();
+    }
+    {
+      mapping::OctoMapBaseline b(0.1, 10.0);
+      om.push_back(b.InsertPointCloud(pts, cloud->origin_W));
+      f.octomap_bytes = b.MemoryBytes();
+    }
+    {
+      mapping::VoxelGridOptions o = GridOptions();
+      o.ray_clearing = false;
+      mapping::VoxelGrid g(o);
+      asv_ep.push_back(g.InsertPoints(pts, cloud->origin_W, 0, 0.0).time_ms);
+    }
+    {
+      mapping::OctoMapBaseline b(0.1, 10.0);
+      om_ep.push_back(b.UpdateEndpoints(pts));
+    }
+  }
+  f.asv_ms = Median(asv);
+  f.asv_esdf_ms = Median(esdf);
+  f.octomap_ms = Median(om);
+  f.speedup = f.octomap_ms / std::max(f.asv_ms, 1e-9);
+  f.asv_endpoint_mpts = static_cast<double>(pts.size()) / (Median(asv_ep) * 1e3);
+  f.octomap_endpoint_mpts = static_cast<double>(pts.size()) / (Median(om_ep) * 1e3);
+  // Distance queries at random points of the room on the mapped cloud.
+  mapping::VoxelGridOptions o = GridOptions();
+  o.update_distance_field = true;
+  mapping::VoxelGrid g(o);
+  g.InsertPoints(pts, cloud->origin_W, 0, 0.0);
+  g.InsertPoints(pts, cloud->origin_W + Eigen::Vector3d(0.1, 0, 0), 1, 0.1);
+  g.InsertPoints(pts, cloud->origin_W + Eigen::Vector3d(0.2, 0, 0), 2, 0.2);  // three viewpoints: obstacles
+  RandomStream rng(42);
+  std::vector<Eigen::Vector3d> q(4096);
+  for (auto& p : q) p = Eigen::Vector3d(rng.Uniform(0, 4), rng.Uniform(0, 4), rng.Uniform(0, 3));
+  constexpr int kQueries = 2'000'000;
+  double sink = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < kQueries; ++i) sink += g.DistanceToObstacle(q[i & 4095]);
+  f.query_ns = MsSince(t0) * 1e6 / kQueries;
+  if (sink < 0) f.query_ns = -1;  // keeps the loop observable
+  return f;
+}
+
+}  // namespace asv::bench
