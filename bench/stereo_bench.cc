@@ -1,0 +1,182 @@
+// Stereo front end speed (issue 3, item 7 budget: feature extraction of one
+// 752 x 480 pair plus circular matching in about 5 ms on one core), side by side
+// with OpenCV's ORB + brute-force Hamming matcher on the same images.
+// Data: the first frames of EuRoC V1_01 (../shared/data), rectified once with
+// the sequence's own calibration.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "asv/core/check.h"
+#include "asv/datasets/euroc.h"
+#include "asv/vision/circular_matcher.h"
+#include "asv/vision/features.h"
+#include "asv/vision/rectification.h"
+#include "asv/vision/stereo_matcher.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace asv::vision;
+
+struct Frames {
+  std::vector<cv::Mat> left, right;  // rectified, frames 0 and 1 of V1_01_first10
+  cv::Mat raw_left, raw_right;       // frame 0, raw
+  std::unique_ptr<Rectifier> rectifier;
+};
+
+CameraCalibration ToVision(const asv::datasets::CameraCalibration& c) {
+  CameraCalibration v;
+  v.fx = c.camera.fx;
+  v.fy = c.camera.fy;
+  v.cx = c.camera.cx;
+  v.cy = c.camera.cy;
+  v.width = c.camera.width;
+  v.height = c.camera.height;
+  for (std::size_t i = 0; i < 4 && i < c.distortion.size(); ++i) v.distortion[i] = c.distortion[i];
+  v.T_B_S = c.T_B_S;
+  return v;
+}
+
+// ../shared/data next to the repository (as the tests use it), or $ASV_SHARED_DATA_DIR.
+fs::path SharedData() {
+  if (const char* env = std::getenv("ASV_SHARED_DATA_DIR")) return env;
+  return fs::path(__FILE__).parent_path().parent_path().parent_path() / "shared" / "data";
+}
+
+// Loaded by each benchmark before its timing loop (no shared state).
+// OpenCV runs on one thread (the budget is for one core, and Google Benchmark's
+// CPU time counts the calling thread only).
+Frames LoadFrames() {
+  cv::setNumThreads(1);
+  Frames f;
+  {
+    const fs::path mav0 = SharedData() / "euroc/V1_01_first10/mav0";
+    auto c0 = asv::datasets::ReadEurocCameraYaml(mav0 / "cam0/sensor.yaml");
+    auto c1 = asv::datasets::ReadEurocCameraYaml(mav0 / "cam1/sensor.yaml");
+    ASV_CHECK(c0.ok() && c1.ok(), "EuRoC sensor.yaml");
+    auto r = Rectifier::Create(StereoCalibration{ToVision(*c0), ToVision(*c1)});
+    ASV_CHECK(r.ok(), r.status().message());
+    f.rectifier = std::make_unique<Rectifier>(std::move(r).value());
+    std::vector<fs::path> names;
+    for (const auto& e : fs::directory_iterator(mav0 / "cam0/data")) names.push_back(e.path().filename());
+    std::sort(names.begin(), names.end());
+    for (int i = 0; i < 2; ++i) {
+      cv::Mat l = cv::imread((mav0 / "cam0/data" / names[i * 5]).string(), cv::IMREAD_GRAYSCALE);
+      cv::Mat rr = cv::imread((mav0 / "cam1/data" / names[i * 5]).string(), cv::IMREAD_GRAYSCALE);
+      ASV_CHECK(!l.empty() && !rr.empty(), "EuRoC image");
+      if (i == 0) {
+        f.raw_left = l;
+        f.raw_right = rr;
+      }
+      cv::Mat rl, rrr;
+      ASV_CHECK(f.rectifier->Rectify(l, rr, &rl, &rrr).ok(), "rectify");
+      f.left.push_back(rl.clone());
+      f.right.push_back(rrr.clone());
+    }
+  }
+  return f;
+}
+
+void BM_Rectify(benchmark::State& state) {
+  const Frames f = LoadFrames();
+  cv::Mat l, r;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.rectifier->Rectify(f.raw_left, f.raw_right, &l, &r).ok());
+  }
+}
+BENCHMARK(BM_Rectify)->Unit(benchmark::kMillisecond);
+
+void BM_ExtractStereoFeatures(benchmark::State& state) {
+  const Frames f = LoadFrames();
+  std::size_t n = 0;
+  for (auto _ : state) {
+    auto s = ExtractStereoFeatures(f.left[1], f.right[1], FeatureOptions{});
+    n = s->left.features.size() + s->right.features.size();
+    benchmark::DoNotOptimize(s);
+  }
+  state.counters["features"] = static_cast<double>(n);
+}
+BENCHMARK(BM_ExtractStereoFeatures)->Unit(benchmark::kMillisecond);
+
+void BM_MatchCircular(benchmark::State& state) {
+  const Frames f = LoadFrames();
+  const auto prev = *ExtractStereoFeatures(f.left[0], f.right[0], FeatureOptions{});
+  const auto cur = *ExtractStereoFeatures(f.left[1], f.right[1], FeatureOptions{});
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const auto q = MatchCircular(prev, cur, CircularMatchOptions{});
+    n = q.size();
+    benchmark::DoNotOptimize(q.data());
+  }
+  state.counters["quads"] = static_cast<double>(n);
+}
+BENCHMARK(BM_MatchCircular)->Unit(benchmark::kMillisecond);
+
+// The front end of one VO step: extract the current pair, close circles with the
+// previous pair's features (computed in the previous step).
+void BM_FrontEndStep(benchmark::State& state) {
+  const Frames f = LoadFrames();
+  const auto prev = *ExtractStereoFeatures(f.left[0], f.right[0], FeatureOptions{});
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const auto cur = ExtractStereoFeatures(f.left[1], f.right[1], FeatureOptions{});
+    const auto q = MatchCircular(prev, *cur, CircularMatchOptions{});
+    n = q.size();
+    benchmark::DoNotOptimize(q.data());
+  }
+  state.counters["quads"] = static_cast<double>(n);
+}
+BENCHMARK(BM_FrontEndStep)->Unit(benchmark::kMillisecond);
+
+void BM_MatchStereoDense(benchmark::State& state) {
+  const Frames f = LoadFrames();
+  const auto s = *ExtractStereoFeatures(f.left[1], f.right[1], FeatureOptions{});
+  StereoMatchOptions o;
+  o.max_disparity_px = 64.0;
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const auto m = MatchStereo(s, o);
+    n = m.size();
+    benchmark::DoNotOptimize(m.data());
+  }
+  state.counters["matches"] = static_cast<double>(n);
+}
+BENCHMARK(BM_MatchStereoDense)->Unit(benchmark::kMillisecond);
+
+// Peer: OpenCV ORB (500 features per image) on both images of both frames'
+// current pair, and brute-force Hamming matching with cross-check for the two
+// matchings a circular step needs at least (cur-left/cur-right, prev-left/cur-left).
+void BM_OpenCvOrbBruteForce(benchmark::State& state) {
+  const Frames f = LoadFrames();
+  auto orb = cv::ORB::create(500);
+  cv::BFMatcher bf(cv::NORM_HAMMING, /*crossCheck=*/true);
+  std::vector<cv::KeyPoint> kp0;
+  cv::Mat d0;
+  orb->detectAndCompute(f.left[0], cv::noArray(), kp0, d0);
+  std::size_t n = 0;
+  for (auto _ : state) {
+    std::vector<cv::KeyPoint> kl, kr;
+    cv::Mat dl, dr;
+    orb->detectAndCompute(f.left[1], cv::noArray(), kl, dl);
+    orb->detectAndCompute(f.right[1], cv::noArray(), kr, dr);
+    std::vector<cv::DMatch> stereo, temporal;
+    bf.match(dl, dr, stereo);
+    bf.match(d0, dl, temporal);
+    n = stereo.size() + temporal.size();
+    benchmark::DoNotOptimize(stereo.data());
+  }
+  state.counters["matches"] = static_cast<double>(n);
+}
+BENCHMARK(BM_OpenCvOrbBruteForce)->Unit(benchmark::kMillisecond);
+
+}  // namespace
