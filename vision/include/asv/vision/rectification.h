@@ -56,7 +56,9 @@ class Rectifier {
   bool is_identity() const { return identity_; }
 
   // Rectifies one raw pair (same size as the calibration). On the identity path
-  // the outputs share the inputs' pixels (no copy). InvalidInput on a size mismatch.
+  // the outputs share the inputs' pixels (no copy). The outputs must not alias the
+  // inputs on the remap path (cv::remap is not in place). InvalidInput on a size
+  // mismatch.
   Status Rectify(const cv::Mat& raw_left, const cv::Mat& raw_right, cv::Mat* left,
                  cv::Mat* right) const;
 

@@ -40,9 +40,11 @@ struct StereoMatchOptions {
   int left_right_tolerance_px = 1;
   // Dense mode: the patches this many pixels left, right, above and below the
   // feature must find their least SAD within 1 px of the feature's disparity
-  // (searched over +-3 px; 8 px puts the shifted patch, radius 5 plus the Sobel
-  // support, clear of an edge the feature sits on); rejects features near depth discontinuities, where
-  // the patch straddles two surfaces. 0 disables the check.
+  // (searched over +-3 px). This rejects features near depth discontinuities,
+  // where the patch straddles two surfaces; 8 px puts the shifted patch (radius 5
+  // plus the Sobel support) clear of an edge the feature sits on. Features closer
+  // than kDescriptorRadiusPx + this to the border are then not matched.
+  // 0 disables the check.
   int neighbour_check_px = 8;
   // Sub-pixel disparity by a parabola through the SAD at d-1, d, d+1.
   bool subpixel = true;
