@@ -64,9 +64,18 @@ Status PlanSupervisorOptions::Validate() const {
   return Status::Ok();
 }
 
+// estimatedRepTime of Algorithm 2 as a fixed simulated budget: the simulated
+// vehicle does not move while the planner runs (the clock is simulated), so a
+// measured wall-clock estimate would only make runs unrepeatable.
+planning::RepTimeEstimator FixedRepTime(double s) {
+  planning::RepTimeEstimator::Options o;
+  o.min_s = o.max_s = o.initial_s = s;
+  return planning::RepTimeEstimator(o);
+}
+
 struct PlanSupervisor::Impl {
   Impl(const mapping::VoxelGrid* g, const Aabb& b, VehicleInterface* v, EventLog* l, const PlanSupervisorOptions& o)
-      : grid(g), bounds(b), vehicle(v), log(l), opt(o), map(g, b) {
+      : grid(g), bounds(b), vehicle(v), log(l), opt(o), map(g, b), rep_estimator(FixedRepTime(o.replan_time_s)) {
     planning::ValidityOptions vo;
     vo.vehicle_radius_m = o.vehicle_radius_m;
     vo.min_distance_free_flight_m = o.min_distance_m;
@@ -498,6 +507,7 @@ struct PlanSupervisor::Impl {
       map.Refresh();
       planning::EscapeOptions eo;
       eo.seed = DeriveSeed(opt.seed, fmt::format("escape{}", query++));
+      eo.plan_timeout_s = opt.plan_timeout_s;  // one seeded solve; ends long before on this machine
       const auto t0 = Clock::now();
       auto es = planning::Escape(*solver, *checker, *cost, q_c, last_ref.yaw_rad, hit->q_obs, eo);
       const double wall = Seconds(t0, Clock::now());

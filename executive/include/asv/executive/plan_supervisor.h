@@ -49,13 +49,22 @@ struct PlanSupervisorOptions {
   // Path planning budget per query (wall clock) and bound on solves (determinism).
   double plan_timeout_s = 2.0;
   int plan_max_solves = 3;
-  double vehicle_radius_m = 0.367;   // half diagonal of the 0.50 x 0.50 footprint plus margin
-  double min_distance_m = 0.10;      // free-flight clearance beyond the radius
+  // Bounding-sphere radius of the 0.50 x 0.50 x 0.20 m body; it already keeps
+  // 0.117 m more than the 0.25 m half-width horizontally.
+  double vehicle_radius_m = 0.367;
+  // Free-flight clearance beyond the radius. 0: the paper's indoor target
+  // (3.80, 3.50, 0.50) lies 0.50 m from the east wall and the floor, and the
+  // map's cube-centre distance there is 0.40 m, so any margin would make the
+  // paper's own task infeasible.
+  double min_distance_m = 0.0;
   double approach_min_distance_m = 0.05;
   // Path monitor: an obstacle closer than this to the remaining path is "on the
-  // path" (the planner's clearance less one map cube, so a path planned on the
-  // same map is not flagged by sampling differences).
-  double monitor_clearance_m = 0.367;
+  // path": the horizontal half-diagonal of the body (0.354 m) less half a cube
+  // of sampling slack, below the planner's clearance so a path planned on the
+  // same map is not flagged by sampling differences.
+  double monitor_clearance_m = 0.30;
+  // Algorithm 2's t_rp (estimatedRepTime), simulated seconds; fixed, see plan_supervisor.cc.
+  double replan_time_s = 0.5;
   double brake_time_s = 1.0;   // T_b
   double escape_time_s = 4.0;  // T_e
   double goal_tolerance_m = 0.15;

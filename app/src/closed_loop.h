@@ -1,0 +1,49 @@
+// The closed-loop runner behind `asv run` (issue 7): wires the simulated
+// vehicle (sim), rendering and vision or the oracle perception, the voxel map
+// (mapping) and the executive (task planner, user module, plan supervisor) on
+// one simulated clock: the executive and the vehicle's references at the
+// control rate (100 Hz), perception and map updates at the camera rate
+// (15 Hz). Deterministic for a seed (planning queries are bounded by solve
+// counts; see plan_supervisor.h). Writes the run's outputs (report.json,
+// trajectories, events.jsonl, map.bt, cloud.pcd, topdown.png) through a staged
+// directory, also when the mission fails.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asv/core/scenario.h"
+#include "asv/core/status.h"
+#include "asv/executive/command_script.h"
+
+namespace asv::app {
+
+struct ClosedLoopOptions {
+  Scenario scenario;
+  std::uint64_t seed = 1;
+  std::string perception = "oracle";  // "oracle" or "vision"
+  std::string pose = "mocap";         // "mocap" or "vo"
+  std::vector<executive::UserCommand> commands;
+  bool interactive = false;  // read commands from stdin; paces the loop to real time
+  std::filesystem::path out_dir;
+  double max_sim_time_s = 0.0;  // <= 0: from the mission (distance / min speed, bounded)
+  bool print = true;            // a line per macro-action, the summary table
+  Status Validate() const;
+};
+
+struct ClosedLoopResult {
+  bool success = false;
+  std::string status;  // "success" or why not
+  double te_s = 0.0;
+  double realtime_factor = 0.0;
+  std::filesystem::path out_dir;
+};
+
+// Runs the mission. Bad options are InvalidInput (exit 2, nothing written); a
+// mission that fails returns ok with success = false (the report is written).
+Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& options);
+
+}  // namespace asv::app

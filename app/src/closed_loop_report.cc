@@ -1,0 +1,125 @@
+#include "closed_loop_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include "asv/core/io.h"
+#include "asv/datasets/trajectory.h"
+#include "asv/datasets/trajectory_metrics.h"
+#include "asv/mapping/map_io.h"
+#include "asv/mapping/voxel_grid.h"
+
+namespace asv::app {
+
+namespace {
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double idx = q * static_cast<double>(v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(idx)), hi = static_cast<size_t>(std::ceil(idx));
+  return v[lo] + (v[hi] - v[lo]) * (idx - static_cast<double>(lo));
+}
+
+// JSON numbers must be finite.
+nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+nlohmann::json ReportJson(const RunRecord& r, const datasets::Trajectory& gt, const datasets::Trajectory& est) {
+  nlohmann::json j;
+  j["scenario"] = r.scenario;
+  j["seed"] = r.seed;
+  j["perception"] = r.perception;
+  j["pose"] = r.pose;
+  j["status"] = r.status;
+  j["success"] = r.success;
+  j["tp_s"] = r.stats.tp_s;
+  j["tr_s"] = r.stats.tr_s;
+  j["te_s"] = r.te_s;
+  j["lp_m"] = r.lp_m;
+  j["nr"] = r.stats.nr;
+  j["n_brake"] = r.stats.n_brake;
+  j["n_escape"] = r.stats.n_escape;
+  j["collisions"] = r.collisions;
+  j["min_clearance_m"] = Num(r.min_clearance_m);
+  j["goal_error_m"] = r.goal_error_m ? Num(*r.goal_error_m) : nlohmann::json(nullptr);
+  j["goal_yaw_error_deg"] = r.goal_yaw_error_deg ? Num(*r.goal_yaw_error_deg) : nlohmann::json(nullptr);
+  if (r.inspection) {
+    j["tm_s"] = r.stats.tm_s;
+    j["tpp_s"] = r.stats.tpp_s;
+  }
+  if (r.vision) {
+    datasets::TrajectoryEvalOptions eo;
+    eo.rpe.unit = datasets::RpeUnit::kMeters;
+    eo.rpe.delta = 1.0;
+    auto ev = datasets::EvaluateTrajectory(gt, est, eo);
+    if (ev.ok()) {
+      j["ate_rmse_m"] = ev->ate_m.rmse;
+      j["rpe_trans_pct"] = ev->has_rpe ? Num(ev->rpe.trans_pct.rmse) : nlohmann::json(nullptr);
+    } else {
+      j["ate_rmse_m"] = nullptr;
+      j["rpe_trans_pct"] = nullptr;
+    }
+    j["vo_ms_median"] = Percentile(r.vo_ms, 0.5);
+    j["vo_ms_p95"] = Percentile(r.vo_ms, 0.95);
+  }
+  j["plans"] = r.stats.plans;
+  j["events"] = r.n_events;
+  j["wall_s"] = r.wall_s;
+  j["realtime_factor"] = r.te_s / std::max(1e-9, r.wall_s);
+  return j;
+}
+
+std::string EventsJsonl(const executive::EventLog& log) {
+  std::string out;
+  for (const auto& e : log.events()) {
+    nlohmann::json j;
+    j["t"] = NsToSeconds(e.t);
+    j["type"] = e.type;
+    for (const auto& [k, v] : e.fields) {
+      std::visit([&](const auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, double>) j[k] = Num(x);
+        else j[k] = x;
+      }, v);
+    }
+    out += j.dump() + "\n";
+  }
+  return out;
+}
+
+Status WriteRunOutputs(const std::filesystem::path& dir, const Scenario& sc, const RunRecord& rec,
+                       const executive::EventLog& log, const datasets::Trajectory& gt,
+                       const datasets::Trajectory& est, const mapping::VoxelGrid& grid) {
+  ASV_RETURN_IF_ERROR(WriteFileAtomic(dir / "report.json", ReportJson(rec, gt, est).dump(2) + "\n"));
+  ASV_RETURN_IF_ERROR(datasets::WriteTumTrajectory(dir / "trajectory_gt.tum", gt));
+  ASV_RETURN_IF_ERROR(datasets::WriteTumTrajectory(dir / "trajectory_est.tum", est));
+  ASV_RETURN_IF_ERROR(WriteFileAtomic(dir / "events.jsonl", EventsJsonl(log)));
+  auto bt = mapping::ExportOctoMapBinary(grid, dir / "map.bt");
+  if (!bt.ok()) return bt.status();
+  auto pcd = mapping::ExportObstacleCloud(grid, dir / "cloud.pcd");
+  if (!pcd.ok()) return pcd.status();
+  return DrawTopDown(dir / "topdown.png", sc, rec, grid);
+}
+
+void PrintSummary(const RunRecord& r, const std::filesystem::path& out_dir) {
+  std::printf("\n  %-20s %s\n", "scenario", r.scenario.c_str());
+  std::printf("  %-20s %s\n", "status", r.status.c_str());
+  std::printf("  %-20s %.3f\n", "Tp (s)", r.stats.tp_s);
+  std::printf("  %-20s %.3f\n", "Tr (s)", r.stats.tr_s);
+  std::printf("  %-20s %.2f\n", "Te (s)", r.te_s);
+  std::printf("  %-20s %.2f\n", "Lp (m)", r.lp_m);
+  std::printf("  %-20s %d\n", "Nr", r.stats.nr);
+  std::printf("  %-20s %d / %d\n", "brakes / escapes", r.stats.n_brake, r.stats.n_escape);
+  std::printf("  %-20s %d\n", "collisions", r.collisions);
+  std::printf("  %-20s %.3f\n", "min clearance (m)", r.min_clearance_m);
+  if (r.goal_error_m) std::printf("  %-20s %.3f m, %.1f deg\n", "goal error", *r.goal_error_m, *r.goal_yaw_error_deg);
+  std::printf("  %-20s %.2f s (x%.1f real time)\n", "wall clock", r.wall_s, r.te_s / std::max(1e-9, r.wall_s));
+  std::printf("  %-20s %s\n", "report", (out_dir / "report.json").string().c_str());
+}
+
+}  // namespace asv::app

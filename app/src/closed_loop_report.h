@@ -1,0 +1,62 @@
+// Outputs of a closed-loop run (ARCHITECTURE.md, `asv run`): report.json with the
+// paper's figures, the two TUM trajectories, events.jsonl, map.bt, cloud.pcd and
+// topdown.png, and the summary table printed at the end.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "asv/core/scenario.h"
+#include "asv/core/status.h"
+#include "asv/executive/events.h"
+#include "asv/executive/plan_supervisor.h"
+
+namespace asv::datasets {
+struct Trajectory;
+}
+namespace asv::mapping {
+class VoxelGrid;
+}
+
+namespace asv::app {
+
+struct RunRecord {
+  std::string scenario, perception, pose, status;
+  std::uint64_t seed = 1;
+  bool success = false;
+  double te_s = 0.0, wall_s = 0.0, lp_m = 0.0;
+  int collisions = 0;
+  double min_clearance_m = 0.0;
+  std::optional<double> goal_error_m, goal_yaw_error_deg;
+  bool inspection = false, vision = false;
+  std::vector<double> vo_ms;
+  executive::SupervisorStats stats;
+  std::vector<Eigen::Vector3d> executed;  // true positions at the control rate
+  std::size_t n_events = 0;
+};
+
+// The report as JSON (ARCHITECTURE.md names); the wall-clock fields are
+// wall_s, realtime_factor, tp_s, tr_s, tm_s, tpp_s, vo_ms_median, vo_ms_p95.
+nlohmann::json ReportJson(const RunRecord& rec, const datasets::Trajectory& gt, const datasets::Trajectory& est);
+// One JSON object per line: {"t": seconds, "type": ..., fields...}.
+std::string EventsJsonl(const executive::EventLog& log);
+
+// Writes every output file into `dir`.
+Status WriteRunOutputs(const std::filesystem::path& dir, const Scenario& sc, const RunRecord& rec,
+                       const executive::EventLog& log, const datasets::Trajectory& gt,
+                       const datasets::Trajectory& est, const mapping::VoxelGrid& grid);
+
+// topdown.png: obstacle cubes (shaded by height), planned paths, the executed
+// path, reaction points, start and target, in the x-y plane of the bounds.
+Status DrawTopDown(const std::filesystem::path& png, const Scenario& sc, const RunRecord& rec,
+                   const mapping::VoxelGrid& grid);
+
+void PrintSummary(const RunRecord& rec, const std::filesystem::path& out_dir);
+
+}  // namespace asv::app

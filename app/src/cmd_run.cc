@@ -1,0 +1,69 @@
+// `asv run [SCENARIO] [--out DIR] [--seed N] [--commands FILE] [--interactive]
+//          [--perception vision|oracle] [--pose vo|mocap]`: a closed-loop mission
+// (issue 7). Without SCENARIO: indoor-test1 with its Inspect goal (`make demo`).
+#include <cstdio>
+#include <string>
+
+#include "asv/core/scenario_catalog.h"
+#include "asv/executive/command_script.h"
+#include "closed_loop.h"
+#include "command.h"
+
+namespace asv::app {
+
+void AddRunCommand(CLI::App& root, CommandTable& table) {
+  struct Args {
+    std::string scenario = "indoor-test1";
+    std::string out;
+    std::uint64_t seed = 1;
+    std::string commands;
+    bool interactive = false;
+    std::string perception = "oracle";
+    std::string pose = "mocap";
+    double max_time_s = 0.0;
+    bool quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = root.add_subcommand("run", "Closed-loop mission in a scenario (default: indoor-test1, Inspect)");
+  sub->add_option("scenario", args->scenario, "scenario name (asv scenarios) or YAML path");
+  sub->add_option("--out", args->out, "output folder (default out/<scenario>-<seed>)");
+  sub->add_option("--seed", args->seed, "master seed");
+  sub->add_option("--commands", args->commands, "script of user commands: lines '<sim-time-s> <command> [args]'");
+  sub->add_flag("--interactive", args->interactive, "read user commands from standard input (real-time pacing)");
+  sub->add_option("--perception", args->perception, "vision or oracle");
+  sub->add_option("--pose", args->pose, "vo or mocap");
+  sub->add_option("--max-time", args->max_time_s, "simulated time limit, s (default from the mission)");
+  sub->add_flag("--quiet", args->quiet, "no per-action lines or summary");
+  table.Add(sub, [args] {
+    auto sc = ResolveScenario(args->scenario);
+    if (!sc.ok()) return ReportStatus("run", sc.status());
+    ClosedLoopOptions o;
+    o.scenario = *sc;
+    o.seed = args->seed;
+    o.perception = args->perception;
+    o.pose = args->pose;
+    o.interactive = args->interactive;
+    o.max_sim_time_s = args->max_time_s;
+    o.print = !args->quiet;
+    if (!args->commands.empty()) {
+      auto cmds = executive::LoadCommandScript(args->commands);
+      if (!cmds.ok()) return ReportStatus("run", cmds.status());
+      o.commands = *cmds;
+    }
+    o.out_dir = args->out.empty() ? std::filesystem::path("out") / (sc->name + "-" + std::to_string(args->seed))
+                                  : std::filesystem::path(args->out);
+    if (!o.out_dir.parent_path().empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(o.out_dir.parent_path(), ec);
+    }
+    auto r = RunClosedLoop(o);
+    if (!r.ok()) return ReportStatus("run", r.status());
+    if (!r->success) {
+      std::fprintf(stderr, "asv run: mission failed: %s (report in %s)\n", r->status.c_str(), r->out_dir.c_str());
+      return 1;
+    }
+    return 0;
+  });
+}
+
+}  // namespace asv::app
