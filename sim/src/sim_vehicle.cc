@@ -128,6 +128,7 @@ Status SimVehicle::SetMode(ControlMode mode) {
   measured_.mode = mode;
   force_integral_ = 0.0;
   tangent_integral_.setZero();
+  position_integral_.setZero();
   brake_holding_ = false;
   if (mode == ControlMode::kLanded) {
     truth_.v_W.setZero();
@@ -194,9 +195,17 @@ Eigen::Vector3d SimVehicle::ControlAcceleration(double dt) {
         return a_n * n + limit(a_t) + drag_comp;
       }
       [[fallthrough]];  // no contact yet: fly to the reference (inside the surface)
-    default:
-      // Position / velocity tracking with acceleration feed-forward.
-      return limit(ref_.a_W + g.kp * (ref_.p_W - p) + g.kd * (ref_.v_W - v)) + drag_comp;
+    default: {
+      // Position / velocity tracking with acceleration feed-forward and a
+      // bounded integral (wind rejection).
+      const Eigen::Vector3d e = ref_.p_W - p;
+      if (e.norm() < g.integral_zone_m && g.ki > 0) {
+        position_integral_ += e * dt;
+        const double cap = g.integral_max_mps2 / g.ki;
+        position_integral_ = position_integral_.cwiseMax(-cap).cwiseMin(cap);
+      }
+      return limit(ref_.a_W + g.kp * e + g.kd * (ref_.v_W - v) + g.ki * position_integral_) + drag_comp;
+    }
   }
 }
 

@@ -47,6 +47,12 @@ struct VehicleParams {
 
 struct ControllerGains {
   double kp = 4.0, kd = 4.0;           // position tracking, 1/s^2 and 1/s (critically damped)
+  // Integral of the position error (1/s^3; stable for ki < kp * kd), rejecting
+  // slow gusts; integrated only within integral_zone_m of the reference and
+  // clamped to integral_max_mps2, reset on every mode switch.
+  double ki = 2.0;
+  double integral_zone_m = 0.3;
+  double integral_max_mps2 = 1.0;
   double max_acc_mps2 = 2.0;           // commanded acceleration limit of the flight controllers
   double yaw_kp = 3.0;                 // 1/s
   double brake_decel_mps2 = 1.5;       // kBrake: constant deceleration a_max of the brake
@@ -138,6 +144,7 @@ class SimVehicle final : public VehicleInterface {
   // Controller memory.
   double force_integral_ = 0.0;
   Eigen::Vector3d tangent_integral_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d position_integral_ = Eigen::Vector3d::Zero();  // m s
   bool brake_holding_ = false;
   Eigen::Vector3d brake_hold_p_ = Eigen::Vector3d::Zero();
   std::vector<CollisionEvent> collisions_;
