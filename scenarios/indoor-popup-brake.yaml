@@ -1,9 +1,9 @@
 # Pop-up obstacle test (below T_b = 1 s: brake): a 10 x 4 x 3 m hall, GoTo from
 # (0.5, 2.0, 1.0, 0 deg) to (9.5, 2.0, 1.0, 0 deg) at 0.1 to 0.3 m/s. A 0.6 x 0.6 x 2.2 m
 # box appears on the straight path when the vehicle's time to collision with it falls to
-# popup_ttc_s = 0.6 s (the brake / escape / replan policy of section 1.2, Fig. 4).
+# popup_ttc_s = 0.3 s (the brake / escape / replan policy of section 1.2, Fig. 4).
 name: indoor-popup-brake
-description: "hall with a pop-up obstacle at time to collision 0.6 s (brake expected)"
+description: "hall with a pop-up obstacle at time to collision 0.3 s (brake expected)"
 bounds: {min: [0, 0, 0.3], max: [10, 4, 2.7]}
 light: {direction: [-0.4, -0.6, -1.0], ambient: 0.4}
 objects:
@@ -19,7 +19,7 @@ objects:
      material: {kind: concrete, color: [0.65, 0.63, 0.6], scale_m: 1.0}}
   - {name: wall_east, type: plane, center: [10.3, 2, 1.5], size: [4.6, 3], normal: [-1, 0, 0],
      material: {kind: painted_metal, color: [0.35, 0.45, 0.6], scale_m: 1.0}}
-  - {name: popup, type: box, center: [6.0, 2.0, 1.1], size: [0.6, 0.6, 2.2], popup_ttc_s: 0.6,
+  - {name: popup, type: box, center: [6.0, 2.0, 1.1], size: [0.6, 0.6, 2.2], popup_ttc_s: 0.3,
      material: {kind: rust, color: [0.55, 0.3, 0.15], scale_m: 0.5}}
 mission:
   task: goto

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# `make demo`: renders the default scenario until the closed loop lands.
+# `make demo`: the default mission (indoor-test1, Inspect the target) in closed
+# loop, then where the report is.
 set -euo pipefail
 BUILD_DIR=${1:-build}
-OUT=out/demo-indoor-test1
-"$BUILD_DIR/app/asv" scenarios
-echo "demo: scenarios listed; rendering comes with the render module"
+OUT=out/indoor-test1-1
+"$BUILD_DIR/app/asv" run --out "$OUT"
+echo "demo: report in $OUT/report.json (also topdown.png, events.jsonl, trajectories, map.bt, cloud.pcd)"
