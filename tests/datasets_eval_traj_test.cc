@@ -124,6 +124,11 @@ TEST_F(EvalTraj, BadFilesExitTwoNamingFileAndLine) {
 
   r = Run("--gt " + bad + " --est " + bad + " --align affine");
   EXPECT_EQ(r.exit_code, 2);
+
+  // An RPE delta longer than the whole trajectory (3.7 km) has no pairs.
+  r = Run("--gt " + kTraj + "KITTI_00_gt.txt --est " + kTraj + "KITTI_00_ORB.txt --rpe-delta 10000 --rpe-unit m");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no pose pairs"), std::string::npos) << r.err;
 }
 
 }  // namespace

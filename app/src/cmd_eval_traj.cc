@@ -101,6 +101,10 @@ int RunEvalTraj(const EvalTrajArgs& a) {
     return ReportStatus(kCmd, Status(ev.status().code(), fmt::format("{} vs {}: {}", a.gt, a.est,
                                                                      ev.status().message())));
   }
+  if (!ev->has_rpe) {
+    return ReportStatus(kCmd, Status(ev->rpe_status.code(), fmt::format("{} vs {}: {}", a.gt, a.est,
+                                                                        ev->rpe_status.message())));
+  }
   nlohmann::ordered_json rot = nlohmann::ordered_json::array();
   for (int r = 0; r < 3; ++r) rot.push_back({ev->T_ref_est.R(r, 0), ev->T_ref_est.R(r, 1), ev->T_ref_est.R(r, 2)});
   nlohmann::ordered_json out = {

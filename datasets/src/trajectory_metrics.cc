@@ -268,9 +268,12 @@ Result<TrajectoryEvaluation> EvaluateTrajectory(const Trajectory& ref, const Tra
   ev.ate_m = ComputeErrorStats(std::move(errors));
   if (options.compute_rpe) {
     auto rpe = ComputeRpe(Q, P, options.rpe);
-    if (!rpe.ok()) return rpe.status();
-    ev.rpe = std::move(*rpe);
-    ev.has_rpe = true;
+    if (rpe.ok()) {
+      ev.rpe = std::move(*rpe);
+      ev.has_rpe = true;
+    } else {
+      ev.rpe_status = rpe.status();
+    }
   }
   return ev;
 }

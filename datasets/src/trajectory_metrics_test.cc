@@ -206,8 +206,12 @@ TEST(TrajectoryMetrics, RejectsDegenerateInput) {
   EXPECT_FALSE(o.Validate().ok());
   const Trajectory ref = MakeLoop(20);
   TrajectoryEvalOptions far;
-  far.rpe.delta = 1000;  // no pair reaches 1000 frames
-  EXPECT_FALSE(EvaluateTrajectory(ref, ref, far).ok());
+  far.rpe.delta = 1000;  // no pair reaches 1000 frames: ATE still, no RPE
+  auto ev = EvaluateTrajectory(ref, ref, far);
+  ASSERT_TRUE(ev.ok()) << ev.status().ToString();
+  EXPECT_EQ(ev->ate_m.n, 20u);
+  EXPECT_FALSE(ev->has_rpe);
+  EXPECT_NE(ev->rpe_status.message().find("no pose pairs"), std::string::npos);
 }
 
 }  // namespace

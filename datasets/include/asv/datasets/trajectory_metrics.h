@@ -106,14 +106,18 @@ struct TrajectoryEvaluation {
   Alignment alignment = Alignment::kSe3;
   Similarity3 T_ref_est;  // the alignment applied to the estimate
   ErrorStats ate_m;
+  // False when RPE was not asked for or no pose pair reached the delta (a
+  // trajectory shorter than delta); rpe_status then says why. ATE is still valid.
   bool has_rpe = false;
+  Status rpe_status;
   RpeResult rpe;
   double ref_path_length_m = 0.0;  // over the associated reference poses
 };
 
 // Associates, aligns the estimate to the reference, and computes ATE and RPE
 // (RPE on the aligned estimate; a rigid alignment leaves it unchanged, sim3 fixes
-// the estimate's scale).
+// the estimate's scale). Fails on invalid options, no association or a failed
+// alignment; an RPE without pairs only clears has_rpe.
 Result<TrajectoryEvaluation> EvaluateTrajectory(const Trajectory& ref, const Trajectory& est,
                                                 const TrajectoryEvalOptions& options);
 
