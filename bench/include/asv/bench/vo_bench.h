@@ -1,0 +1,53 @@
+// Speed of one full VO step (issue 3, acceptance 7): feature extraction, stereo
+// and circular matching, triangulation, egomotion and the Kalman filter, i.e.
+// one VoPoseSource::Update on a rendered 752 x 480 rectified pair. Shared by
+// bench/vo_bench.cc (Google Benchmark) and `asv bench vo`.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "asv/core/pose.h"
+#include "asv/core/status.h"
+#include "asv/core/time.h"
+#include "asv/vision/pose_source.h"
+
+namespace asv::bench {
+
+struct VoBenchOptions {
+  std::string scenario = "indoor-test1";  // catalogue name or YAML path
+  int frames = 60;                        // rendered frames (at 15 Hz) to time
+  double rate_hz = 15.0;
+  std::uint64_t seed = 1;
+  Status Validate() const;
+};
+
+// The rendered input: frames of the scenario's default flight (render engineer's
+// DefaultFlight), rendered once, before anything is timed.
+struct VoBenchSequence {
+  StereoRig rig;
+  std::vector<vision::PoseSourceInput> frames;  // with T_W_B_true
+  std::string renderer;                         // GL renderer description
+};
+Result<VoBenchSequence> RenderVoBenchSequence(const VoBenchOptions& options);
+
+struct VoBenchResult {
+  int frames = 0;
+  double vo_ms_median = 0.0, vo_ms_p95 = 0.0, vo_ms_max = 0.0;
+  double features_ms_median = 0.0, matching_ms_median = 0.0;
+  double egomotion_ms_median = 0.0, filter_ms_median = 0.0;
+  double inliers_median = 0.0;
+  int vo_failures = 0;
+  std::string renderer;
+};
+
+// Runs a fresh VoPoseSource over the sequence, timing each Update (steady clock,
+// this thread only). The first frame (initialisation, no motion) is not counted.
+VoBenchResult TimeVo(const VoBenchSequence& sequence, std::uint64_t seed);
+
+// Median / percentile (linear interpolation) of a sample.
+double SamplePercentile(std::vector<double> v, double p);
+
+}  // namespace asv::bench

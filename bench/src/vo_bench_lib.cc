@@ -1,0 +1,93 @@
+// Shared VO timing code (see asv/bench/vo_bench.h).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "asv/bench/vo_bench.h"
+#include "asv/core/scenario_catalog.h"
+#include "asv/render/default_flight.h"
+#include "asv/render/stereo_renderer.h"
+
+namespace asv::bench {
+
+Status VoBenchOptions::Validate() const {
+  if (frames < 2) return Status::InvalidInput("vo bench: frames must be >= 2");
+  if (!(rate_hz > 0)) return Status::InvalidInput("vo bench: rate_hz must be > 0");
+  return Status::Ok();
+}
+
+double SamplePercentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+Result<VoBenchSequence> RenderVoBenchSequence(const VoBenchOptions& o) {
+  ASV_RETURN_IF_ERROR(o.Validate());
+  auto sc = ResolveScenario(o.scenario);
+  if (!sc.ok()) return sc.status();
+  auto flight = render::DefaultFlight(*sc, static_cast<double>(o.frames) / o.rate_hz, o.rate_hz);
+  if (!flight.ok()) return flight.status();
+  render::RenderOptions ro;
+  ro.seed = o.seed;
+  ro.threads = 1;
+  auto renderer = render::StereoRenderer::Create(*sc, ro);
+  if (!renderer.ok()) return renderer.status();
+  VoBenchSequence seq;
+  seq.rig = ro.rig;
+  seq.renderer = (*renderer)->Description();
+  const int n = std::min<int>(o.frames, static_cast<int>(flight->size()));
+  for (int i = 0; i < n; ++i) {
+    const auto& [t, T_W_B] = (*flight)[i];
+    auto img = (*renderer)->Render(T_W_B, /*with_depth=*/false, static_cast<std::uint64_t>(i));
+    if (!img.ok()) return img.status();
+    vision::PoseSourceInput in;
+    in.t_ns = t;
+    in.left = img->left;
+    in.right = img->right;
+    in.T_W_B_true = T_W_B;
+    seq.frames.push_back(std::move(in));
+  }
+  return seq;
+}
+
+VoBenchResult TimeVo(const VoBenchSequence& seq, std::uint64_t seed) {
+  using Clock = std::chrono::steady_clock;
+  vision::VoPoseSourceOptions vo_opt;
+  vo_opt.odometry.egomotion.seed = seed;
+  if (!seq.frames.empty() && seq.frames.front().T_W_B_true) vo_opt.T_W_B_initial = *seq.frames.front().T_W_B_true;
+  vision::VoPoseSource vo(seq.rig, vo_opt);
+  std::vector<double> total, feat, match, ego, filt, inl;
+  for (std::size_t i = 0; i < seq.frames.size(); ++i) {
+    const auto t0 = Clock::now();
+    auto e = vo.Update(seq.frames[i]);
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    if (!e.ok() || i == 0) continue;
+    total.push_back(ms);
+    feat.push_back(e->timings.features_ms);
+    match.push_back(e->timings.matching_ms);
+    ego.push_back(e->timings.egomotion_ms);
+    filt.push_back(e->timings.filter_ms);
+    inl.push_back(e->stats.inliers);
+  }
+  VoBenchResult r;
+  r.frames = static_cast<int>(total.size());
+  r.vo_ms_median = SamplePercentile(total, 0.5);
+  r.vo_ms_p95 = SamplePercentile(total, 0.95);
+  r.vo_ms_max = SamplePercentile(total, 1.0);
+  r.features_ms_median = SamplePercentile(feat, 0.5);
+  r.matching_ms_median = SamplePercentile(match, 0.5);
+  r.egomotion_ms_median = SamplePercentile(ego, 0.5);
+  r.filter_ms_median = SamplePercentile(filt, 0.5);
+  r.inliers_median = SamplePercentile(inl, 0.5);
+  r.vo_failures = vo.vo_failures();
+  r.renderer = seq.renderer;
+  return r;
+}
+
+}  // namespace asv::bench
