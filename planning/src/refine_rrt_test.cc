@@ -94,12 +94,12 @@ TEST(RefineRrt, ReturnsClosestPartialPathWhenTheGoalIsUnreachable) {
   EXPECT_EQ(r.summary.termination, StopReason::kTimeout);
   ASSERT_GE(r.path.size(), 2u);
   ExpectValidPath(checker, Positions(r.path));
-  // The best reachable point is at the clearance before the wall: x <= 14.5 - 0.467,
-  // and a tree grown for 50 ms over 20 x 20 x 6 m gets within 1 m of it (2.3 m from
-  // the goal at best; the start is 16 m away).
+  // The best reachable point is at the clearance before the wall, x <= 14.5 -
+  // 0.369 (3.869 m from the goal); a tree grown for 50 ms over 20 x 20 x 6 m gets
+  // within about 1 m of it (the start is 16 m away).
   const double end_to_goal = (r.path.back().p - V(18, 10, 3)).norm();
   EXPECT_LT(end_to_goal, 5.0);
-  EXPECT_GT(end_to_goal, 3.5 + 0.467 - 1e-6);
+  EXPECT_GT(end_to_goal, 3.5 + 0.369 - 1e-6);
 }
 
 TEST(RefineRrt, StopsAtTheCostThresholdAfterTheFirstGoodEnoughPath) {
@@ -125,12 +125,12 @@ TEST(RefineRrt, KeepsTheCheapestPathAndImprovesOnTheFirst) {
   EXPECT_EQ(r.summary.solves, 30);
   EXPECT_LE(r.summary.cost.total, r.summary.first_solution_cost + 1e-12);
   ExpectValidPath(*w.checker, Positions(r.path));
-  // The optimum wraps the wall's top edges (9, 16) and (11, 16) on 0.467 m
-  // circles: 2 * (sqrt(15.652^2 - 0.467^2) + 0.467 * 1.136) + 2 = 34.35 m (tangents
-  // from the endpoints, 65 degree arcs). No valid polyline is shorter; 30 solves
-  // with shortcutting must come within 5 %.
-  EXPECT_GT(r.summary.cost.length, 34.3);
-  EXPECT_LT(r.summary.cost.length, 34.35 * 1.05);
+  // The optimum wraps the wall's top edges (9, 16) and (11, 16) on circles of the
+  // 0.369 m clearance: tangents from the endpoints (15.648 m each), 64.8 degree
+  // arcs (0.417 m each) and the 2 m between: 34.13 m. No valid polyline is
+  // shorter; 30 solves with shortcutting must come within 5 %.
+  EXPECT_GT(r.summary.cost.length, 34.10);
+  EXPECT_LT(r.summary.cost.length, 34.13 * 1.05);
   EXPECT_NEAR(r.path.front().yaw_rad, std::atan2(r.path[1].p.y() - 2, r.path[1].p.x() - 2), 1e-9);
   EXPECT_NEAR(r.path.back().yaw_rad, 1.0, 1e-12);
 }

@@ -2,20 +2,45 @@
 
 #include <chrono>
 
+#include "asv/planning/geometry_map.h"
+#include "asv/planning/voxel_grid_map.h"
+
 namespace asv::planning {
 
+const char* ScenarioMapKindName(ScenarioMapKind k) {
+  switch (k) {
+    case ScenarioMapKind::kAuto: return "auto";
+    case ScenarioMapKind::kVoxelGrid: return "voxel_grid";
+    case ScenarioMapKind::kGeometry: return "geometry";
+  }
+  return "auto";
+}
+
 Result<ScenarioMap> BuildScenarioMap(const Scenario& scenario, const ScenarioMapOptions& options) {
-  mapping::VoxelGridOptions go;
-  go.resolution_m = options.resolution_m;
-  go.max_distance_m = options.max_distance_m;
-  go.initial_state = mapping::CellState::kFree;  // whole map known: unobstructed space is free
-  ASV_RETURN_IF_ERROR(go.Validate());
+  if (!(options.resolution_m > 0.0) || !(options.max_distance_m > 0.0)) {
+    return Status::InvalidInput("map resolution and max distance must be > 0");
+  }
   const auto t0 = std::chrono::steady_clock::now();
   ScenarioMap out;
-  out.grid = std::make_unique<mapping::VoxelGrid>(go);
-  mapping::RasterizeOptions ro;  // everywhere, obstacles only
-  ASV_RETURN_IF_ERROR(mapping::RasterizeScenario(scenario, ro, out.grid.get()));
-  out.map = std::make_unique<VoxelGridMap>(out.grid.get(), scenario.bounds);
+  out.kind = options.kind;
+  if (out.kind == ScenarioMapKind::kAuto) {
+    const Eigen::Vector3d n = scenario.bounds.Size() / options.resolution_m;
+    out.kind = n.x() * n.y() * n.z() <= options.max_grid_cubes ? ScenarioMapKind::kVoxelGrid
+                                                                : ScenarioMapKind::kGeometry;
+  }
+  if (out.kind == ScenarioMapKind::kGeometry) {
+    out.map = std::make_unique<GeometryMap>(scenario, options.resolution_m, options.max_distance_m);
+  } else {
+    mapping::VoxelGridOptions go;
+    go.resolution_m = options.resolution_m;
+    go.max_distance_m = options.max_distance_m;
+    go.initial_state = mapping::CellState::kFree;  // whole map known: unobstructed space is free
+    ASV_RETURN_IF_ERROR(go.Validate());
+    out.grid = std::make_unique<mapping::VoxelGrid>(go);
+    mapping::RasterizeOptions ro;  // everywhere, obstacles only
+    ASV_RETURN_IF_ERROR(mapping::RasterizeScenario(scenario, ro, out.grid.get()));
+    out.map = std::make_unique<VoxelGridMap>(out.grid.get(), scenario.bounds);
+  }
   out.build_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -59,10 +59,10 @@ TEST(SegmentConstraints, PerSegmentFromTheMapWithOperatorOverride) {
   const Path path = MakePath({V(2, 2.8, 3), V(10, 2.8, 3), V(10, 6, 3)}, 0, 0);
   const auto cs = ComputeSegmentConstraints(path, checker, Opts());
   ASSERT_EQ(cs.size(), 2u);
-  // mo = 1.8 - 0.367 = 1.433 -> ms clamps to 0.3.
-  EXPECT_NEAR(cs[0].min_obstacle_m, 1.8 - 0.367, 1e-9);
+  // mo = 1.8 - 0.269 = 1.531 -> ms clamps to 0.3.
+  EXPECT_NEAR(cs[0].min_obstacle_m, 1.8 - 0.269, 1e-9);
   EXPECT_NEAR(cs[0].max_speed_mps, 0.3, 1e-12);
-  EXPECT_NEAR(cs[1].min_obstacle_m, 1.8 - 0.367, 1e-9);  // its start is as close
+  EXPECT_NEAR(cs[1].min_obstacle_m, 1.8 - 0.269, 1e-9);  // its start is as close
   SegmentConstraint op;
   op.max_speed_mps = 0.15;
   op.min_distance_m = 0.5;

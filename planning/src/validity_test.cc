@@ -29,8 +29,8 @@ TEST(ClearanceValidityChecker, RequiredClearanceIsTheBoundingSphereAndTheModeDis
   EXPECT_NEAR(o.RequiredClearance(), 0.467, 1e-12);
   o.mode = OperativeMode::kApproach;
   EXPECT_NEAR(o.RequiredClearance(), 0.417, 1e-12);
-  // The sphere bounds the 0.50 x 0.50 x 0.20 m box.
-  EXPECT_GE(o.vehicle_radius_m, std::sqrt(0.25 * 0.25 * 2 + 0.1 * 0.1) - 1e-3);
+  // The default sphere bounds the ducted fan: a disc 0.50 m across, 0.20 m tall.
+  EXPECT_GE(ValidityOptions{}.vehicle_radius_m, std::hypot(0.25, 0.10) - 1e-3);
 }
 
 TEST(ClearanceValidityChecker, StatesCloserThanTheClearanceOrOutsideTheBoundsAreInvalid) {

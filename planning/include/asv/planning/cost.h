@@ -41,7 +41,7 @@ struct CostOptions {
   double obstacle_influence_m = 1.0;  // r_obs
   double unknown_influence_m = 0.5;   // r_unk
   // d_req: the validity checker's required clearance (ValidityOptions).
-  double required_clearance_m = 0.467;
+  double required_clearance_m = 0.369;
   Status Validate() const;
 };
 

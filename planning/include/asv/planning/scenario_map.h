@@ -1,6 +1,7 @@
 // The planner's map of a scenario built from its exact geometry (the whole map
-// known): a mapping::VoxelGrid filled by RasterizeScenario, behind the
-// VoxelGridMap adapter. Used by `asv plan` and `asv bench plan`.
+// known), used by `asv plan` and `asv bench plan`: either a mapping::VoxelGrid
+// filled by RasterizeScenario behind the VoxelGridMap adapter, or, for scenes too
+// large to rasterise quickly, the GeometryMap of exact distances.
 #pragma once
 
 #include <memory>
@@ -8,21 +9,33 @@
 #include "asv/core/scenario.h"
 #include "asv/core/status.h"
 #include "asv/mapping/voxel_grid.h"
-#include "asv/planning/voxel_grid_map.h"
+#include "asv/planning/map_query.h"
 
 namespace asv::planning {
 
+enum class ScenarioMapKind {
+  kAuto,       // the voxel grid when the bounds hold at most max_grid_cubes cubes, else geometry
+  kVoxelGrid,  // RasterizeScenario into a VoxelGrid (cube-centre distances)
+  kGeometry,   // exact distances to the scene's shapes
+};
+
 struct ScenarioMapOptions {
-  double resolution_m = 0.10;    // the paper's cubes
-  double max_distance_m = 3.0;   // distance-field saturation (>= clearance + influence)
+  ScenarioMapKind kind = ScenarioMapKind::kAuto;
+  double resolution_m = 0.10;   // the paper's cubes
+  double max_distance_m = 3.0;  // distance saturation (>= clearance + cost influence)
+  // kAuto's limit: 2e7 cubes (e.g. 200 x 100 x 100 m at 1 m, 27 x 27 x 27 m at
+  // 0.1 m); the plant at 0.1 m is 5e8.
+  double max_grid_cubes = 2e7;
 };
 
 struct ScenarioMap {
-  std::unique_ptr<mapping::VoxelGrid> grid;
-  std::unique_ptr<VoxelGridMap> map;  // bounds: the scenario's
-  double build_time_s = 0.0;          // wall clock of rasterisation and distance field
+  std::unique_ptr<mapping::VoxelGrid> grid;  // kVoxelGrid only
+  std::unique_ptr<MapQuery> map;             // bounds: the scenario's
+  ScenarioMapKind kind = ScenarioMapKind::kVoxelGrid;
+  double build_time_s = 0.0;  // wall clock of rasterisation and distance field
 };
 
 Result<ScenarioMap> BuildScenarioMap(const Scenario& scenario, const ScenarioMapOptions& options = {});
+const char* ScenarioMapKindName(ScenarioMapKind k);
 
 }  // namespace asv::planning
