@@ -76,19 +76,20 @@ TEST(MappingTruth, IndoorFlightFindsTheVisibleSurfacesWithFewFalseObstacles) {
     // Within one cube: the truth's nearest surface cube is a 26-neighbour (or itself).
     if (truth.DistanceToObstacle(c.center) <= std::sqrt(3.0) * o.resolution_m + 1e-9) ++near_truth;
   });
-  std::size_t visible = 0, found = 0;
+  std::size_t visible = 0, found = 0, seen_enough = 0;
   for (const auto& [k, frames] : seen) {
     const Eigen::Vector3i ci(std::get<0>(k), std::get<1>(k), std::get<2>(k));
     const Vector3d c = grid.CubeCenter(ci);
+    if (frames >= o.obstacle_threshold) ++seen_enough;
     if (frames < o.obstacle_threshold || truth.StateAt(c) != CellState::kObstacle) continue;
     ++visible;
     if (grid.StateAt(c) == CellState::kObstacle) ++found;
   }
   const double precision = static_cast<double>(near_truth) / static_cast<double>(obstacles);
   const double recall = static_cast<double>(found) / static_cast<double>(visible);
-  std::printf("indoor-test1 flight: %zu obstacle cubes, %.4f within one cube of a surface; %zu visible surface "
-              "cubes, %.4f found\n",
-              obstacles, precision, visible, recall);
+  std::printf("indoor-test1 flight: %zu obstacle cubes, %.4f within one cube of a surface; %zu cubes hit, %zu in >= "
+              "%d frames, %zu of them true surface cubes (visible), %.4f of those found\n",
+              obstacles, precision, seen.size(), seen_enough, o.obstacle_threshold, visible, recall);
   ASSERT_GT(obstacles, 1000u);  // the flight sees floor and walls: thousands of cubes
   EXPECT_GE(precision, 0.95);
   EXPECT_GE(recall, 0.90);

@@ -19,7 +19,9 @@ bool WithinHorizon(const RasterizeOptions& o, const Eigen::Vector3d& c) {
 }  // namespace
 
 bool CubeTouchesSurface(const Shape& shape, const Eigen::Vector3d& c, double res) {
-  const double h = 0.5 * res;
+  // Cubes are closed: a surface lying on a face touches both cubes that share
+  // it (the tolerance absorbs the rounding of cube centres such as -0.35).
+  const double h = 0.5 * res * (1.0 + 1e-9);
   const double sd = shape.SignedDistance(c);
   // The inscribed ball (radius h) holds a surface point: touching for sure.
   if (std::abs(sd) <= h) return true;
