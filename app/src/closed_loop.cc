@@ -277,6 +277,8 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   std::string stop_reason;
   bool achieved = false;
   int collisions_seen = 0;
+  int popup_collisions = 0;
+  std::vector<bool> popup_touching(sc.objects.size(), false);
 
   auto print = [&](const std::string& s) {
     if (o.print) std::printf("%s\n", s.c_str());
@@ -402,8 +404,22 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
       }
     }
 
-    // Clearance and collisions (the simulator's contact model counts them).
+    // Clearance and collisions. The simulator's contact model counts
+    // collisions with the permanent objects; it leaves pop-up objects out, so
+    // their contacts are counted here with its hull test (episodes: entering
+    // contact counts once).
     min_clearance = std::min(min_clearance, Clearance(sc, visible, p_true) - kVehicleRadiusM);
+    for (size_t i = 0; i < sc.objects.size(); ++i) {
+      if (sc.objects[i].popup_ttc_s < 0) continue;
+      Eigen::Vector3d n, deepest;
+      const bool touching = sim::SimVehicle::Penetration(sc.objects[i].shape, sopt.vehicle.size_m, p_true,
+                                                         YawOf(truth.T_W_B), &n, &deepest) > 0;
+      if (touching && !popup_touching[i]) {
+        ++popup_collisions;
+        log.Emit(t, "collision").Add("object", sc.objects[i].name).Add("speed_mps", truth.v_W.norm());
+      }
+      popup_touching[i] = touching;
+    }
     executed.push_back(p_true);
     if (static_cast<int>(vehicle.Collisions().size()) > collisions_seen) {
       for (size_t i = collisions_seen; i < vehicle.Collisions().size(); ++i) {
@@ -432,7 +448,7 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   const VehicleState final_state = vehicle.TrueState();
   rec.te_s = NsToSeconds(std::min(t, t_end));
   rec.wall_s = wall_s;
-  rec.collisions = static_cast<int>(vehicle.Collisions().size());
+  rec.collisions = static_cast<int>(vehicle.Collisions().size()) + popup_collisions;
   rec.min_clearance_m = min_clearance;
   rec.stats = ps.stats();
   rec.executed = executed;

@@ -455,9 +455,10 @@ struct PlanSupervisor::Impl {
     if (poly.size() < 2) return;
     auto hit = grid->FirstObstacleAlong(poly, opt.monitor_clearance_m);
     if (!hit) return;
-    double length = 0;
-    for (size_t i = 1; i < knots.size(); ++i) length += (knots[i] - knots[i - 1]).norm();
-    const double v_mean = std::max(opt.speed_min_mps, length / std::max(1e-6, traj->Duration()));
+    // v_mean: the speed along the path now (the reference's), at least the
+    // minimum speed; the whole trajectory's average would include the
+    // acceleration phases and overstate t_ttc.
+    const double v_mean = std::max(opt.speed_min_mps, last_ref.v_W.norm());
     const planning::ReactionDecision d = planning::DecideReaction(hit->distance_along_m, v_mean, reaction);
     const Eigen::Vector3d q_c = last_ref.p_W;
     stats.replan_points.push_back(q_c);
@@ -520,13 +521,20 @@ struct PlanSupervisor::Impl {
             .Add("target", fmt::format("{:.2f},{:.2f},{:.2f}", es->target.p.x(), es->target.p.y(), es->target.p.z()))
             .Add("wall_s", wall);
         stats.planned_paths.push_back(es->path);
+        // Stop first (the brake controller), then fly the escape path from
+        // rest: a quintic that starts with the forward velocity and ends behind
+        // would overshoot towards the obstacle by a fraction of v * T.
         Micro flee = TrajectoryAlong(es->path, es->target, cautious);
         flee.name = "escape";
         flee.monitored = false;
-        flee.from_motion = true;
+        flee.points.insert(flee.points.begin(), es->path.front().p);
+        flee.yaws.insert(flee.yaws.begin(), es->path.front().yaw_rad);
+        Micro stop = Hold("brake", ControlMode::kBrake, last_ref.v_W.norm() / 1.5 + 0.5);
+        stop.at_vehicle = true;
         micros.pop_front();
         micros.push_front(PlanTo(goal, cautious));
         micros.push_front(flee);
+        micros.push_front(stop);
         micro_started = false;
         in_reaction = true;
         StartMicro(t);
