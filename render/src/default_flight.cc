@@ -195,10 +195,10 @@ Result<std::vector<FlightSample>> DefaultFlight(const Scenario& sc, const Flight
     }
     return best;
   };
-  // Altitudes from the preferred one outwards over 12 levels between the
+  // Altitudes from the preferred one outwards over 8 levels between the
   // limits; ellipse sizes from the middle one outwards.
   std::vector<double> levels;
-  for (int k = 0; k < 12; ++k) levels.push_back(z_lo + (z_hi - z_lo) * k / 11.0);
+  for (int k = 0; k < 8; ++k) levels.push_back(z_lo + (z_hi - z_lo) * k / 7.0);
   std::stable_sort(levels.begin(), levels.end(),
                    [&](double a, double b) { return std::abs(a - z0) < std::abs(b - z0); });
   levels.insert(levels.begin(), z0);
