@@ -102,9 +102,12 @@ TEST(LowlevelTeleop, TowardsAWallStopsAtMd) {
   const double front = sim.TrueState().T_W_B.translation().x() + 0.25;
   const double gap = 4.0 - front;  // wall face at x = 4.0
   std::printf("teleop towards the wall: stopped %.4f m from it (md %.2f m)\n", gap, topt.md_m);
-  // One cube (0.10 m) of tolerance: the map's distances are cube-centre to
-  // cube-centre, so the stop is quantised to the grid.
-  EXPECT_NEAR(gap, topt.md_m, 0.10);
+  // Never closer than md, and at most one cube (0.10 m) farther: the map's
+  // distances are cube-centre to cube-centre and the surface may lie anywhere in
+  // its obstacle cube (on a face, both cubes are obstacles), so the stop is
+  // quantised to the grid. 0.01 m for the 3 mm reference steps and tracking.
+  EXPECT_GE(gap, topt.md_m - 0.01);
+  EXPECT_LE(gap, topt.md_m + 0.10 + 0.01);
   EXPECT_LT(sim.TrueState().v_W.norm(), 0.01);
   EXPECT_TRUE(sim.Collisions().empty());
   // Sideways along the wall is still allowed while blocked ahead.
