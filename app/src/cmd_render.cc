@@ -1,0 +1,130 @@
+// `asv render SCENARIO --out DIR [--frames N | --duration S] [--trajectory FILE.tum]
+//  [--seed N] [--noise SIGMA] [--threads N] [--rate HZ]`: renders a stereo
+// sequence of a scenario (issue 2, "Command line") and writes it in the EuRoC
+// ASL layout (cam0, cam1, depth0 16-bit mm, state_groundtruth_estimate0).
+// Without --trajectory the body flies render::DefaultFlight at the camera rate.
+// Output is staged and moved into place at the end: a failure leaves nothing.
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "asv/core/io.h"
+#include "asv/core/scenario_catalog.h"
+#include "asv/core/time.h"
+#include "asv/datasets/euroc.h"
+#include "asv/datasets/trajectory.h"
+#include "asv/render/default_flight.h"
+#include "asv/render/stereo_renderer.h"
+#include "command.h"
+
+namespace asv::app {
+
+namespace {
+
+struct RenderArgs {
+  std::string scenario;
+  std::string out;
+  std::optional<int> frames;
+  std::optional<double> duration_s;
+  std::string trajectory;
+  std::uint64_t seed = 1;
+  double noise = 0.0;
+  int threads = 1;
+  double rate_hz = 15.0;
+};
+
+struct Frame {
+  SimTimeNs t = 0;
+  Transform T_W_B;
+};
+
+Result<std::vector<Frame>> Poses(const Scenario& sc, const RenderArgs& a) {
+  std::vector<Frame> frames;
+  if (!a.trajectory.empty()) {
+    auto traj = datasets::ReadTumTrajectory(a.trajectory);
+    if (!traj.ok()) return traj.status();
+    if (traj->empty()) return Status::InvalidInput(a.trajectory + ": the trajectory has no poses");
+    const double t0 = traj->t_s.front();
+    for (std::size_t i = 0; i < traj->size(); ++i) {
+      if (a.frames && static_cast<int>(frames.size()) >= *a.frames) break;
+      if (a.duration_s && traj->t_s[i] - t0 > *a.duration_s + 1e-9) break;
+      if (!IsValidTransform(traj->T_W_B[i], 1e-6)) {
+        return Status::InvalidInput(fmt::format("{}: pose {} is not a rigid transform", a.trajectory, i + 1));
+      }
+      frames.push_back({SecondsToNs(traj->t_s[i]), traj->T_W_B[i]});
+    }
+    return frames;
+  }
+  render::FlightOptions fo;
+  fo.rate_hz = a.rate_hz;
+  const int n = a.frames ? *a.frames : static_cast<int>(std::floor((a.duration_s ? *a.duration_s : 10.0) * a.rate_hz + 1e-9));
+  if (n < 1) return Status::InvalidInput(fmt::format("--duration {} s gives no frame at {} Hz", *a.duration_s, a.rate_hz));
+  fo.duration_s = n / a.rate_hz;
+  auto flight = render::DefaultFlight(sc, fo);
+  if (!flight.ok()) return flight.status();
+  for (const auto& s : *flight) frames.push_back({s.t, s.T_W_B});
+  frames.resize(std::min<std::size_t>(frames.size(), static_cast<std::size_t>(n)));
+  return frames;
+}
+
+Status RunRender(const RenderArgs& a) {
+  if (a.frames && *a.frames < 1) return Status::InvalidInput(fmt::format("--frames must be >= 1, got {}", *a.frames));
+  if (a.duration_s && !(*a.duration_s > 0)) {
+    return Status::InvalidInput(fmt::format("--duration must be positive, got {}", *a.duration_s));
+  }
+  if (!(a.rate_hz > 0 && a.rate_hz <= 1000)) {
+    return Status::InvalidInput(fmt::format("--rate must be in (0, 1000] Hz, got {}", a.rate_hz));
+  }
+  if (a.out.empty()) return Status::InvalidInput("--out is required");
+  auto sc = ResolveScenario(a.scenario);
+  if (!sc.ok()) return sc.status();
+  render::RenderOptions ro;
+  ro.seed = a.seed;
+  ro.noise_stddev = a.noise;
+  ro.threads = a.threads;
+  ASV_RETURN_IF_ERROR(ro.Validate());
+  auto poses = Poses(*sc, a);
+  if (!poses.ok()) return poses.status();
+  if (poses->empty()) return Status::InvalidInput("no frame to render");
+
+  auto staged = StagedDirectory::Create(a.out);
+  if (!staged.ok()) return staged.status();
+  auto renderer = render::StereoRenderer::Create(*sc, ro);
+  if (!renderer.ok()) return renderer.status();
+  auto writer = datasets::EurocWriter::Create(staged->path(), ro.rig, a.rate_hz);
+  if (!writer.ok()) return writer.status();
+  for (std::size_t i = 0; i < poses->size(); ++i) {
+    const Frame& f = (*poses)[i];
+    auto img = (*renderer)->Render(f.T_W_B, true, i);
+    if (!img.ok()) return img.status();
+    ASV_RETURN_IF_ERROR(writer->Add(f.t, img->left, img->right, img->depth_m, f.T_W_B));
+  }
+  ASV_RETURN_IF_ERROR(writer->Finish());
+  ASV_RETURN_IF_ERROR(staged->Commit());
+  std::printf("asv render: %zu stereo frames of %s written to %s\n", poses->size(), sc->name.c_str(),
+              (std::filesystem::path(a.out) / "mav0").string().c_str());
+  return Status::Ok();
+}
+
+}  // namespace
+
+void AddRenderCommand(CLI::App& root, CommandTable& table) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* sub = root.add_subcommand("render", "Render a stereo sequence of a scenario (EuRoC ASL layout)");
+  sub->add_option("scenario", args->scenario, "Scenario name (asv scenarios) or YAML file")->required();
+  sub->add_option("--out", args->out, "Output folder (gets mav0/...)")->required();
+  auto* frames = sub->add_option("--frames", args->frames, "Number of frames (default: 10 s of flight)");
+  sub->add_option("--duration", args->duration_s, "Seconds of flight to render")->excludes(frames);
+  sub->add_option("--trajectory", args->trajectory, "TUM body trajectory to render (t x y z qx qy qz qw)");
+  sub->add_option("--seed", args->seed, "Seed of textures and image noise");
+  sub->add_option("--noise", args->noise, "Gaussian image noise, grey levels (default 0)");
+  sub->add_option("--threads", args->threads, "llvmpipe rasterizer threads (default 1)");
+  sub->add_option("--rate", args->rate_hz, "Camera rate of the default flight, Hz (default 15)");
+  table.Add(sub, [args] { return ReportStatus("render", RunRender(*args)); });
+}
+
+}  // namespace asv::app
