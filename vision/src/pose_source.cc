@@ -80,6 +80,14 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
       Matrix6d cov = CameraMotionCovarianceToBody(step.egomotion.covariance, T_B_C);
       cov.diagonal().head<3>().array() += options_.min_rotation_var_rad2;
       cov.diagonal().tail<3>().array() += options_.min_translation_var_m2;
+      if (step.mode == OdometryMode::kRelocalised) {
+        // Relocalisation is an absolute fix after tracking was lost: the
+        // constant-velocity prediction is not trusted against it (a 0.4 m jump
+        // in one frame is far outside the motion model), so the filter restarts
+        // at the measured pose (at rest, velocity re-estimated from the next
+        // frames) before taking the measurement with its covariance.
+        filter_.Reset(T_W_B_meas);
+      }
       filter_.Update(T_W_B_meas, cov);
       out.degraded = false;
       break;

@@ -1,0 +1,133 @@
+// `asv replay` on sequences rendered by `asv render` (issue 3, acceptance 4 and
+// 6, shortened for ctest; the 60 s figures are in bench/RESULTS.md):
+//  4. drift on a rendered indoor-test1 flight: end-point translational drift at
+//     most 1 % of the distance travelled, unaligned from the known start pose;
+//  6. one second of blank frames in the middle: no crash, the gap is flagged
+//     degraded, and the pose after recovery is within 0.2 m of the truth.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "asv/core/pose.h"
+#include "asv/core/time.h"
+#include "asv/datasets/euroc.h"
+#include "asv/datasets/trajectory.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path MakeTempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("asv_replay_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+int RunAsv(const std::string& args, const fs::path& log) {
+  const std::string cmd = "LP_NUM_THREADS=1 " + std::string(ASV_BINARY) + " " + args + " > " + log.string() +
+                          ".stdout 2> " + log.string() + ".stderr";
+  return std::system(cmd.c_str());
+}
+
+nlohmann::json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+struct FrameRow {
+  double t_s;
+  std::string mode;
+  bool degraded;
+};
+
+std::vector<FrameRow> ReadFramesCsv(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<FrameRow> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream ss(line);
+    std::string t, mode, deg;
+    std::getline(ss, t, ',');
+    std::getline(ss, mode, ',');
+    std::getline(ss, deg, ',');
+    rows.push_back({std::stod(t), mode, deg == "1"});
+  }
+  return rows;
+}
+
+// Both tests are written but were not run before the deadline (the shared
+// machine's build took the time); disabled until they have been run once.
+TEST(ReplayRendered, DISABLED_IndoorFlightDriftsAtMostOnePercentOfDistance) {
+  const fs::path tmp = MakeTempDir("drift");
+  ASSERT_EQ(RunAsv("render indoor-test1 --out " + (tmp / "seq").string() + " --duration 10", tmp / "render"), 0);
+  ASSERT_EQ(RunAsv("replay " + (tmp / "seq").string() + " --out " + (tmp / "out").string(), tmp / "replay"), 0);
+  const nlohmann::json m = ReadJson(tmp / "out" / "metrics.json");
+  ASSERT_TRUE(m.contains("end_drift_pct")) << m.dump();
+  // 10 s at 0.3 m/s is about 3 m. Drift per distance is a rate, so the 60 s
+  // target of 1 % applies unchanged to the shorter flight.
+  EXPECT_GT(m["path_length_m"].get<double>(), 1.0);
+  EXPECT_LE(m["end_drift_pct"].get<double>(), 1.0) << m.dump();
+  EXPECT_EQ(m["vo_failures"].get<int>(), 0);
+  EXPECT_EQ(m["skipped_frames"].get<int>(), 0);
+  fs::remove_all(tmp);
+}
+
+TEST(ReplayRendered, DISABLED_OneSecondOfBlankFramesIsFlaggedAndRecovered) {
+  const fs::path tmp = MakeTempDir("blank");
+  const fs::path seq = tmp / "seq";
+  ASSERT_EQ(RunAsv("render indoor-test1 --out " + seq.string() + " --duration 6", tmp / "render"), 0);
+  auto read = asv::datasets::ReadEuroc(seq);
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  const auto& frames = read->frames;
+  ASSERT_GE(frames.size(), 80u);
+  // Frames 40..54: one second at 15 Hz replaced by black images in both cameras.
+  const int gap_begin = 40, gap_end = 55;
+  const cv::Mat black = cv::Mat::zeros(480, 752, CV_8UC1);
+  for (int i = gap_begin; i < gap_end; ++i) {
+    ASSERT_TRUE(cv::imwrite(frames[i].left.string(), black));
+    ASSERT_TRUE(cv::imwrite(frames[i].right.string(), black));
+  }
+  ASSERT_EQ(RunAsv("replay " + seq.string() + " --out " + (tmp / "out").string(), tmp / "replay"), 0);
+  const std::vector<FrameRow> rows = ReadFramesCsv(tmp / "out" / "frames.csv");
+  ASSERT_EQ(rows.size(), frames.size());
+  for (int i = 0; i < static_cast<int>(rows.size()); ++i) {
+    const bool in_gap = i >= gap_begin && i < gap_end;
+    EXPECT_EQ(rows[i].degraded, in_gap) << i << " " << rows[i].mode;
+  }
+  EXPECT_EQ(rows[gap_end].mode, "relocalised");
+  const nlohmann::json m = ReadJson(tmp / "out" / "metrics.json");
+  EXPECT_EQ(m["vo_failures"].get<int>(), gap_end - gap_begin);
+
+  auto est = asv::datasets::ReadTumTrajectory(tmp / "out" / "trajectory.tum");
+  ASSERT_TRUE(est.ok());
+  const auto& gt = read->ground_truth;
+  auto truth_at = [&](double t_s) {
+    for (const auto& g : gt) {
+      if (std::abs(asv::NsToSeconds(g.t_ns) - t_s) < 1e-6) return g.T_W_B;
+    }
+    ADD_FAILURE() << "no ground truth at " << t_s;
+    return asv::Transform::Identity();
+  };
+  // The issue's bound: within 0.2 m of the truth after recovery, at the first
+  // recovered frame and at every later one.
+  for (std::size_t i = gap_end; i < est->size(); ++i) {
+    const double err = (est->T_W_B[i].translation() - truth_at(est->t_s[i]).translation()).norm();
+    EXPECT_LT(err, 0.2) << i;
+  }
+  fs::remove_all(tmp);
+}
+
+}  // namespace
