@@ -7,29 +7,16 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_runner.h"
+
 namespace {
 
-struct CmdResult {
-  int rc = -1;
-  std::string out;
-};
-
-CmdResult RunAsv(const std::string& args) {
-  CmdResult r;
-  const std::string cmd = std::string(ASV_BINARY) + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof(buf), p)) > 0) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using CmdResult = asv::testing::CliResult;
+using asv::testing::RunAsv;
 
 TEST(LowlevelTrajCommand, PrintsReferencesAsCsv) {
   const CmdResult r = RunAsv("traj --waypoints \"0,0,1;2,0,1;2,2,1.5\" --max-speed 0.3 --max-acc 0.5 --rate 50");
-  ASSERT_EQ(r.rc, 0);
+  ASSERT_EQ(r.exit_code, 0);
   std::istringstream in(r.out);
   std::string line;
   std::getline(in, line);
@@ -54,9 +41,9 @@ TEST(LowlevelTrajCommand, PrintsReferencesAsCsv) {
 }
 
 TEST(LowlevelTrajCommand, MalformedWaypointsExitTwo) {
-  EXPECT_EQ(RunAsv("traj --waypoints \"0,0,1;1,x,1\"").rc, 2);
-  EXPECT_EQ(RunAsv("traj --waypoints \"0,0,1\"").rc, 2);
-  EXPECT_EQ(RunAsv("traj --waypoints \"0,0,1;1,1\"").rc, 2);
+  EXPECT_EQ(RunAsv("traj --waypoints \"0,0,1;1,x,1\"").exit_code, 2);
+  EXPECT_EQ(RunAsv("traj --waypoints \"0,0,1\"").exit_code, 2);
+  EXPECT_EQ(RunAsv("traj --waypoints \"0,0,1;1,1\"").exit_code, 2);
 }
 
 TEST(LowlevelTrajCommand, BenchPrintsJson) {

@@ -12,28 +12,14 @@
 #include <nlohmann/json.hpp>
 
 #include "asv/core/io.h"
+#include "cli_runner.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-RunResult RunAsv(const std::string& args) {
-  const std::string cmd = std::string(ASV_BINARY) + " " + args + " 2>&1";
-  RunResult r{-1, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using RunResult = asv::testing::CliResult;
+using asv::testing::RunAsv;
 
 fs::path TempDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("asv_map_cli_" + name + "_" + std::to_string(::getpid()));
@@ -47,7 +33,7 @@ TEST(MapBuildCommand, WritesTheFourOutputsForTheBunny) {
   const fs::path bunny = fs::path(ASV_SHARED_DATA_DIR) / "pcl" / "bun0.pcd";
   const RunResult r =
       RunAsv("map build --cloud " + bunny.string() + " --origin 0,0,1 --resolution 0.02 --out " + (dir / "m").string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output();
   for (const char* f : {"map.bt", "map.ot", "cloud.pcd", "stats.json"}) EXPECT_TRUE(fs::exists(dir / "m" / f)) << f;
   auto text = asv::ReadFile(dir / "m" / "stats.json");
   ASSERT_TRUE(text.ok());
@@ -66,23 +52,23 @@ TEST(MapBuildCommand, MissingAndTruncatedFilesExitTwoNamingTheFileAndLeaveNoOutp
   const fs::path dir = TempDir("bad");
   RunResult r = RunAsv("map build --cloud " + (dir / "absent.pcd").string() + " --out " + (dir / "o").string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("absent.pcd"), std::string::npos) << r.output;
+  EXPECT_NE(r.output().find("absent.pcd"), std::string::npos) << r.output();
   EXPECT_FALSE(fs::exists(dir / "o"));
   // The bunny cut in half (ASCII PCD with fewer points than its header says).
   auto bunny = asv::ReadFile(fs::path(ASV_SHARED_DATA_DIR) / "pcl" / "bun0.pcd");
   ASSERT_TRUE(bunny.ok());
   ASSERT_TRUE(asv::WriteFileAtomic(dir / "half.pcd", bunny->substr(0, bunny->size() / 2)).ok());
   r = RunAsv("map build --cloud " + (dir / "half.pcd").string() + " --out " + (dir / "o").string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("half.pcd"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output();
+  EXPECT_NE(r.output().find("half.pcd"), std::string::npos) << r.output();
   EXPECT_FALSE(fs::exists(dir / "o"));
   ASSERT_TRUE(asv::WriteFileAtomic(dir / "cut.xyz", "0 0 1\n0 1 1\n1 1").ok());
   r = RunAsv("map build --cloud " + (dir / "cut.xyz").string() + " --out " + (dir / "o").string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("cut.xyz:3"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output();
+  EXPECT_NE(r.output().find("cut.xyz:3"), std::string::npos) << r.output();
   EXPECT_FALSE(fs::exists(dir / "o"));
   r = RunAsv("map build --cloud " + (dir / "cut.xyz").string() + " --resolution -1 --out " + (dir / "o").string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.output();
   fs::remove_all(dir);
 }
 
@@ -90,7 +76,7 @@ TEST(MapBuildCommand, NonFinitePointsAreSkippedAndCounted) {
   const fs::path dir = TempDir("nan");
   ASSERT_TRUE(asv::WriteFileAtomic(dir / "c.xyz", "1 0 0\nnan 0 0\n0 inf 1\n-inf 1 1\n0 2 0\n").ok());
   const RunResult r = RunAsv("map build --cloud " + (dir / "c.xyz").string() + " --out " + (dir / "o").string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output();
   auto text = asv::ReadFile(dir / "o" / "stats.json");
   ASSERT_TRUE(text.ok());
   const auto j = nlohmann::json::parse(*text);

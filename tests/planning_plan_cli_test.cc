@@ -13,28 +13,14 @@
 #include <nlohmann/json.hpp>
 
 #include "asv/core/io.h"
+#include "cli_runner.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out;
-};
-
-CliResult RunAsv(const std::string& args) {
-  CliResult r;
-  const std::string cmd = std::string(ASV_BINARY) + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using asv::testing::CliResult;
+using asv::testing::RunAsv;
 
 nlohmann::json Parse(const CliResult& r) {
   return nlohmann::json::parse(r.out, nullptr, /*allow_exceptions=*/false);

@@ -15,22 +15,14 @@
 
 #include "asv/datasets/euroc.h"
 
+#include "cli_runner.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 const std::string kData = ASV_SHARED_DATA_DIR;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using RunResult = asv::testing::CliResult;
 
 class StereoCli : public ::testing::Test {
  protected:
@@ -43,17 +35,7 @@ class StereoCli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  RunResult Run(const std::string& args) {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd =
-        std::string(ASV_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = Slurp(out);
-    r.err = Slurp(err);
-    return r;
-  }
+  RunResult Run(const std::string& args) { return asv::testing::RunAsv(args); }
   fs::path dir_;
 };
 
