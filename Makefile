@@ -25,7 +25,7 @@ bench: build
 	bash scripts/bench.sh $(BUILD_DIR)
 
 sanitize:
-	$(MAKE) test BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DASV_SANITIZE=ON
+	LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp $(MAKE) test BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DASV_SANITIZE=ON
 
 clean:
 	rm -rf $(BUILD_DIR)
