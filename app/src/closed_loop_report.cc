@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "asv/core/statistics.h"
 #include "asv/core/io.h"
 #include "asv/datasets/trajectory.h"
 #include "asv/datasets/trajectory_metrics.h"
@@ -15,14 +16,6 @@
 namespace asv::app {
 
 namespace {
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double idx = q * static_cast<double>(v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(idx)), hi = static_cast<size_t>(std::ceil(idx));
-  return v[lo] + (v[hi] - v[lo]) * (idx - static_cast<double>(lo));
-}
 
 // JSON numbers must be finite.
 nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }

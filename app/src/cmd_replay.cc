@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "asv/core/statistics.h"
 #include "asv/core/io.h"
 #include "asv/core/log.h"
 #include "asv/datasets/euroc.h"
@@ -101,14 +102,6 @@ std::optional<Transform> GroundTruthAt(const std::vector<datasets::PoseStamped>&
   return MakeTransform(qa.slerp(s, qb), (1 - s) * a.T_W_B.translation() + s * b.T_W_B.translation());
 }
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 std::string FormatPcd(const std::vector<Eigen::Vector3d>& pts) {
   std::string s = fmt::format(

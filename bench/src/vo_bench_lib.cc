@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "asv/core/statistics.h"
 #include "asv/bench/vo_bench.h"
 #include "asv/core/scenario_catalog.h"
 #include "asv/render/default_flight.h"
@@ -18,14 +19,7 @@ Status VoBenchOptions::Validate() const {
   return Status::Ok();
 }
 
-double SamplePercentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
+double SamplePercentile(std::vector<double> v, double p) { return Percentile(std::move(v), p); }
 
 Result<VoBenchSequence> RenderVoBenchSequence(const VoBenchOptions& o) {
   ASV_RETURN_IF_ERROR(o.Validate());
