@@ -10,6 +10,11 @@ function(asv_apply_flags target)
   target_compile_options(${target} PRIVATE ${ASV_WARNINGS})
   if(ASV_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    # Eigen turns its glibc-malloc shortcut off under ASan and then frees with
+    # handmade_aligned_free, but Debian's PCL/Ceres allocate Eigen-aligned
+    # buffers with plain malloc (16-byte aligned on x86_64 glibc). Keep the
+    # project on the same allocator as the prebuilt libraries it shares them with.
+    target_compile_definitions(${target} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()
