@@ -68,27 +68,48 @@ std::vector<FrameRow> ReadFramesCsv(const fs::path& p) {
   return rows;
 }
 
-// Both tests are written but were not run before the deadline (the shared
-// machine's build took the time); disabled until they have been run once.
-TEST(ReplayRendered, DISABLED_IndoorFlightDriftsAtMostOnePercentOfDistance) {
+// One 6 s indoor-test1 flight rendered once for both tests (rendering takes
+// most of their time).
+class ReplayRendered : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(MakeTempDir("rendered"));
+    render_status_ = RunAsv("render indoor-test1 --out " + (*dir_ / "seq").string() + " --duration 6", *dir_ / "render");
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static fs::path* dir_;
+  static int render_status_;
+};
+fs::path* ReplayRendered::dir_ = nullptr;
+int ReplayRendered::render_status_ = -1;
+
+TEST_F(ReplayRendered, IndoorFlightDriftsAtMostOnePercentOfDistance) {
+  ASSERT_EQ(render_status_, 0);
   const fs::path tmp = MakeTempDir("drift");
-  ASSERT_EQ(RunAsv("render indoor-test1 --out " + (tmp / "seq").string() + " --duration 10", tmp / "render"), 0);
-  ASSERT_EQ(RunAsv("replay " + (tmp / "seq").string() + " --out " + (tmp / "out").string(), tmp / "replay"), 0);
+  ASSERT_EQ(RunAsv("replay " + (*dir_ / "seq").string() + " --out " + (tmp / "out").string(), tmp / "replay"), 0);
   const nlohmann::json m = ReadJson(tmp / "out" / "metrics.json");
   ASSERT_TRUE(m.contains("end_drift_pct")) << m.dump();
-  // 10 s at 0.3 m/s is about 3 m. Drift per distance is a rate, so the 60 s
+  // 6 s at 0.3 m/s is about 1.8 m. Drift per distance is a rate, so the 60 s
   // target of 1 % applies unchanged to the shorter flight.
   EXPECT_GT(m["path_length_m"].get<double>(), 1.0);
   EXPECT_LE(m["end_drift_pct"].get<double>(), 1.0) << m.dump();
+  // Rotational drift (target 0.01 deg/m) is reported in metrics.json, not
+  // asserted: it is not met yet (0.09 deg/m on this flight, 0.02-0.04 deg/m
+  // over 60 s; bench/RESULTS.md).
   EXPECT_EQ(m["vo_failures"].get<int>(), 0);
   EXPECT_EQ(m["skipped_frames"].get<int>(), 0);
   fs::remove_all(tmp);
 }
 
-TEST(ReplayRendered, DISABLED_OneSecondOfBlankFramesIsFlaggedAndRecovered) {
+TEST_F(ReplayRendered, OneSecondOfBlankFramesIsFlaggedAndRecovered) {
+  ASSERT_EQ(render_status_, 0);
   const fs::path tmp = MakeTempDir("blank");
   const fs::path seq = tmp / "seq";
-  ASSERT_EQ(RunAsv("render indoor-test1 --out " + seq.string() + " --duration 6", tmp / "render"), 0);
+  fs::copy(*dir_ / "seq", seq, fs::copy_options::recursive);
   auto read = asv::datasets::ReadEuroc(seq);
   ASSERT_TRUE(read.ok()) << read.status().message();
   const auto& frames = read->frames;
@@ -107,7 +128,10 @@ TEST(ReplayRendered, DISABLED_OneSecondOfBlankFramesIsFlaggedAndRecovered) {
     const bool in_gap = i >= gap_begin && i < gap_end;
     EXPECT_EQ(rows[i].degraded, in_gap) << i << " " << rows[i].mode;
   }
-  EXPECT_EQ(rows[gap_end].mode, "relocalised");
+  // Recovery measures against the last keyframe before the gap: circular
+  // tracking around the constant-velocity prediction, or descriptor
+  // relocalisation when the prediction is too far off.
+  EXPECT_TRUE(rows[gap_end].mode == "tracked" || rows[gap_end].mode == "relocalised") << rows[gap_end].mode;
   const nlohmann::json m = ReadJson(tmp / "out" / "metrics.json");
   EXPECT_EQ(m["vo_failures"].get<int>(), gap_end - gap_begin);
 

@@ -57,16 +57,22 @@ int SearchWindow(const ImageFeatures& from, int i, const ImageFeatures& to, cons
 }  // namespace
 
 std::vector<QuadMatch> MatchCircular(const StereoFeatures& prev, const StereoFeatures& cur,
-                                     const CircularMatchOptions& o) {
+                                     const CircularMatchOptions& o,
+                                     const FlowPrediction* pred) {
   ASV_CHECK(o.Validate().ok(), o.Validate().message());
+  if (pred != nullptr) {
+    ASV_CHECK(pred->flow_left_px.size() == prev.left.features.size() &&
+                  pred->flow_right_px.size() == prev.left.features.size() && pred->radius_px >= 1,
+              "MatchCircular: the prediction needs one flow per prev-left feature");
+  }
   std::vector<QuadMatch> out;
   if (prev.left.features.empty() || prev.right.features.empty() || cur.left.features.empty() ||
       cur.right.features.empty()) {
     return out;
   }
   const int tol = o.row_tolerance_px;
-  const double ru = o.search_radius_u_px, rv = o.search_radius_v_px;
-  const double fu = o.prior_flow_px.x(), fv = o.prior_flow_px.y();
+  const double ru = pred ? pred->radius_px : o.search_radius_u_px;
+  const double rv = pred ? pred->radius_px : o.search_radius_v_px;
   // Stereo legs search one-row-high cells; temporal legs square cells.
   const GridIndex idx_prev_right(prev.right, 32, 1);
   const GridIndex idx_cur_left_rows(cur.left, 32, 1);
@@ -83,9 +89,12 @@ std::vector<QuadMatch> MatchCircular(const StereoFeatures& prev, const StereoFea
     const int j = SearchWindow(prev.left, i, prev.right, idx_prev_right, -o.max_disparity_px,
                                -o.min_disparity_px, -tol, tol, o.max_distance, &d1);
     if (j < 0) continue;
+    // Expected flow of this point in the left and the right image.
+    const Eigen::Vector2d flow_l = pred ? pred->flow_left_px[i] : o.prior_flow_px;
+    const Eigen::Vector2d flow_r = pred ? pred->flow_right_px[i] : o.prior_flow_px;
     // 2. prev-right -> cur-right: motion window around the prior flow.
-    const int k = SearchWindow(prev.right, j, cur.right, idx_cur_right, fu - ru, fu + ru, fv - rv,
-                               fv + rv, o.max_distance, &d2);
+    const int k = SearchWindow(prev.right, j, cur.right, idx_cur_right, flow_r.x() - ru, flow_r.x() + ru,
+                               flow_r.y() - rv, flow_r.y() + rv, o.max_distance, &d2);
     if (k < 0) continue;
     // 3. cur-right -> cur-left: same row band, u_left = u_right + d.
     if (cache_cr_cl[k] == -2) {
@@ -97,8 +106,8 @@ std::vector<QuadMatch> MatchCircular(const StereoFeatures& prev, const StereoFea
     if (l < 0) continue;
     d3 = cache_cr_cl_d[k];
     // 4. cur-left -> prev-left: back through the motion window.
-    const int m = SearchWindow(cur.left, l, prev.left, idx_prev_left, -fu - ru, -fu + ru, -fv - rv,
-                               -fv + rv, o.max_distance, &d4);
+    const int m = SearchWindow(cur.left, l, prev.left, idx_prev_left, -flow_l.x() - ru, -flow_l.x() + ru,
+                               -flow_l.y() - rv, -flow_l.y() + rv, o.max_distance, &d4);
     if (m < 0) continue;
     if (m != i && (prev.left.features[m].uv - prev.left.features[i].uv).norm() >
                       o.closure_tolerance_px) {

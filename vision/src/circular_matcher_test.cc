@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "asv/core/random.h"
@@ -98,6 +99,36 @@ TEST(DescriptorMatch, MatchesAWideShiftWithoutPrior) {
   }
   // Mutual best + ratio test on a non-repeating texture: almost all correct.
   EXPECT_GT(correct, static_cast<int>(0.95 * m.size()));
+}
+
+// A flow of 150 px (7 frames of a 20 deg/s yaw at 15 Hz) is beyond the wide
+// window (120 px); a per-feature prediction off by a few pixels brings it
+// within the narrow predicted window, and the circles close on the true flow.
+TEST(CircularMatch, PredictedFlowFindsMotionBeyondTheWideWindow) {
+  constexpr double kBigFlowU = 150.0;
+  const cv::Mat l0 = testing::RandomTexture(480, 240, 23);
+  const cv::Mat r0 = testing::Shift(l0, kDisparity, 0.0);
+  const cv::Mat l1 = testing::Shift(l0, -kBigFlowU, 0.0);
+  const cv::Mat r1 = testing::Shift(l1, kDisparity, 0.0);
+  const StereoFeatures prev = *ExtractStereoFeatures(l0, r0, FeatureOptions{});
+  const StereoFeatures cur = *ExtractStereoFeatures(l1, r1, FeatureOptions{});
+  const auto unpredicted = MatchCircular(prev, cur, CircularMatchOptions{});
+  int near_true = 0;
+  for (const QuadMatch& q : unpredicted) near_true += std::abs(q.left_cur.x() - q.left_prev.x() - kBigFlowU) < 1.0;
+  EXPECT_EQ(near_true, 0);
+
+  FlowPrediction pred;
+  const std::size_t n = prev.left.features.size();
+  // 7 px error in the prediction: within the 24 px predicted radius.
+  pred.flow_left_px.assign(n, Eigen::Vector2d(kBigFlowU - 7.0, 3.0));
+  pred.flow_right_px = pred.flow_left_px;
+  const auto quads = MatchCircular(prev, cur, CircularMatchOptions{}, &pred);
+  // Only the features whose match stays in the image (u >= 150 of 480) can close.
+  EXPECT_GT(quads.size(), n / 3);
+  for (const QuadMatch& q : quads) {
+    EXPECT_NEAR(q.left_cur.x() - q.left_prev.x(), kBigFlowU, 0.3);
+    EXPECT_NEAR(q.left_cur.y() - q.left_prev.y(), 0.0, 0.3);
+  }
 }
 
 }  // namespace

@@ -46,6 +46,9 @@ Status FeatureOptions::Validate() const {
   if (fast_threshold < 1 || fast_threshold > 254) {
     return Status::InvalidInput("FeatureOptions.fast_threshold must be in [1, 254]");
   }
+  if (fallback_fast_threshold < 0 || fallback_fast_threshold >= fast_threshold) {
+    return Status::InvalidInput("FeatureOptions.fallback_fast_threshold must be 0 or in [1, fast_threshold)");
+  }
   if (bucket_width_px < 4 || bucket_height_px < 4 || max_per_bucket < 1) {
     return Status::InvalidInput("FeatureOptions: buckets must be >= 4 px and keep >= 1 feature");
   }
@@ -69,8 +72,9 @@ Result<ImageFeatures> ExtractFeatures(const cv::Mat& grey, const FeatureOptions&
   ComputeSobel8(grey, &out.du, &out.dv);
 
   std::vector<cv::KeyPoint> corners;
-  cv::FAST(grey, corners, options.fast_threshold, /*nonmaxSuppression=*/true,
-           cv::FastFeatureDetector::TYPE_9_16);
+  const bool fallback = options.fallback_fast_threshold > 0;
+  cv::FAST(grey, corners, fallback ? options.fallback_fast_threshold : options.fast_threshold,
+           /*nonmaxSuppression=*/true, cv::FastFeatureDetector::TYPE_9_16);
 
   // Bucketing: keep the strongest max_per_bucket corners of each cell.
   const int bx = (grey.cols + options.bucket_width_px - 1) / options.bucket_width_px;
@@ -84,6 +88,14 @@ Result<ImageFeatures> ExtractFeatures(const cv::Mat& grey, const FeatureOptions&
   }
   for (auto& bucket : buckets) {
     const auto stronger = [&](int a, int c) { return corners[a].response > corners[c].response; };
+    if (fallback) {
+      // OpenCV's FAST response is the largest threshold at which the corner
+      // is still detected: strong corners are those with response >= fast_threshold.
+      const auto weak = [&](int a) { return corners[a].response < options.fast_threshold; };
+      if (!std::all_of(bucket.begin(), bucket.end(), weak)) {
+        bucket.erase(std::remove_if(bucket.begin(), bucket.end(), weak), bucket.end());
+      }
+    }
     if (static_cast<int>(bucket.size()) > options.max_per_bucket) {
       std::nth_element(bucket.begin(), bucket.begin() + options.max_per_bucket - 1, bucket.end(),
                        stronger);

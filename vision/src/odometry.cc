@@ -1,9 +1,11 @@
 // Keyframe-based stereo odometry with relocalisation (see odometry.h).
 #include "asv/vision/odometry.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "asv/vision/triangulation.h"
+#include "lk_refinement.h"
 
 namespace asv::vision {
 namespace {
@@ -11,6 +13,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Median of the components (x and y separately) of `v`; zero when empty.
+Eigen::Vector2d MedianFlow(std::vector<Eigen::Vector2d> v) {
+  if (v.empty()) return Eigen::Vector2d::Zero();
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end(), [](const auto& a, const auto& b) { return a.x() < b.x(); });
+  const double x = mid->x();
+  std::nth_element(v.begin(), mid, v.end(), [](const auto& a, const auto& b) { return a.y() < b.y(); });
+  return {x, mid->y()};
 }
 
 }  // namespace
@@ -22,6 +34,9 @@ struct StereoOdometry::Keyframe {
   // keyframe), nullopt when feature i has no stereo match.
   std::vector<std::optional<Eigen::Vector3d>> points_C;
   int num_points = 0;
+  // The keyframe's own images (copies) for the LK refinement; empty without it.
+  LkImage left_lk;
+  cv::Mat right;
 };
 
 Status OdometryOptions::Validate() const {
@@ -35,6 +50,7 @@ Status OdometryOptions::Validate() const {
   if (keyframe_min_inliers < 0 || keyframe_max_frames < 1) {
     return Status::InvalidInput("odometry: keyframe_min_inliers >= 0 and keyframe_max_frames >= 1");
   }
+  if (predicted_radius_px < 1) return Status::InvalidInput("odometry: predicted_radius_px must be >= 1");
   if (reloc_min_inliers < 3) return Status::InvalidInput("odometry: reloc_min_inliers must be >= 3");
   return Status::Ok();
 }
@@ -97,9 +113,20 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     have_cur_points = true;
     step.timings.matching_ms += MsSince(t0);
   };
+  const LkRefinementOptions lk_options;
+  std::optional<LkImage> cur_lk;
+  auto get_cur_lk = [&]() -> const LkImage& {
+    if (!cur_lk) cur_lk = MakeLkImage(left, lk_options);
+    return *cur_lk;
+  };
   auto make_keyframe = [&] {
     compute_cur_points();
     auto kf = std::make_unique<Keyframe>();
+    if (options_.refine_lk) {
+      // Copies: the caller may reuse its image buffers for the next frame.
+      kf->left_lk = MakeLkImage(left.clone(), lk_options);
+      kf->right = right.clone();
+    }
     kf->id = next_keyframe_id_++;
     kf->features = std::move(cur);
     kf->points_C = std::move(cur_points);
@@ -128,26 +155,91 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
   }
 
   step.keyframe_id = keyframe_->id;
-  // 1. Circular matching against the keyframe.
-  auto t0 = Clock::now();
-  const std::vector<QuadMatch> quads = MatchCircular(keyframe_->features, cur, options_.circular);
-  step.num_circular_matches = static_cast<int>(quads.size());
+  // Constant-velocity prediction of this frame relative to the keyframe: the
+  // last frame-to-frame motion repeated once per frame since the last usable one.
+  Transform prior = last_T_C_Ckf_.value_or(Transform::Identity());
+  for (int k = 0; k <= frames_since_usable_ && k < 30; ++k) prior = delta_T_Ccur_Cprev_ * prior;
+
+  // 1. Circular matching against the keyframe, first around the predicted
+  // flow, then (if that leaves too few inliers) in the wide window.
+  std::vector<QuadMatch> quads;
   std::vector<MotionCorrespondence> corr;
   std::vector<int> corr_quad;
-  corr.reserve(quads.size());
-  for (int i = 0; i < static_cast<int>(quads.size()); ++i) {
-    const QuadMatch& q = quads[i];
-    const auto tp = TriangulateRectified(rig_, q.left_prev, q.disparity_prev_px,
-                                         options_.disparity_sigma_px, options_.min_disparity_px);
-    if (!tp) continue;
-    corr.push_back({tp->p_C0, q.left_cur, q.right_cur});
-    corr_quad.push_back(i);
+  auto track = [&](const FlowPrediction* pred) {
+    auto t0 = Clock::now();
+    quads = MatchCircular(keyframe_->features, cur, options_.circular, pred);
+    if (options_.refine_lk && !keyframe_->right.empty()) {
+      RefineQuadsLk(keyframe_->left_lk, keyframe_->right, get_cur_lk(), right, lk_options, &quads);
+    }
+    step.num_circular_matches = static_cast<int>(quads.size());
+    corr.clear();
+    corr_quad.clear();
+    corr.reserve(quads.size());
+    for (int i = 0; i < static_cast<int>(quads.size()); ++i) {
+      const QuadMatch& q = quads[i];
+      const auto tp = TriangulateRectified(rig_, q.left_prev, q.disparity_prev_px,
+                                           options_.disparity_sigma_px, options_.min_disparity_px);
+      if (!tp) continue;
+      corr.push_back({tp->p_C0, q.left_cur, q.right_cur});
+      corr_quad.push_back(i);
+    }
+    step.timings.matching_ms += MsSince(t0);
+    t0 = Clock::now();
+    step.egomotion = EstimateEgomotion(corr, rig_, options_.egomotion, &prior);
+    step.timings.egomotion_ms += MsSince(t0);
+  };
+  bool tracked_with_prediction = false;
+  if (options_.predict_flow) {
+    const auto t0 = Clock::now();
+    FlowPrediction pred;
+    pred.radius_px = options_.predicted_radius_px;
+    const std::size_t n = keyframe_->features.left.features.size();
+    pred.flow_left_px.assign(n, Eigen::Vector2d::Zero());
+    pred.flow_right_px.assign(n, Eigen::Vector2d::Zero());
+    std::vector<bool> known(n, false);
+    std::vector<Eigen::Vector2d> all_l, all_r;
+    const PinholeCamera& cam = rig_.camera;
+    const Eigen::Vector3d b(rig_.baseline_m, 0.0, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& p = keyframe_->points_C[i];
+      if (!p) continue;
+      const Eigen::Vector3d q = prior * *p;
+      const auto l0 = cam.Project(*p), r0 = cam.Project(*p - b);
+      const auto l1 = cam.Project(q), r1 = cam.Project(q - b);
+      if (!l0 || !r0 || !l1 || !r1) continue;
+      pred.flow_left_px[i] = *l1 - *l0;
+      pred.flow_right_px[i] = *r1 - *r0;
+      known[i] = true;
+      all_l.push_back(pred.flow_left_px[i]);
+      all_r.push_back(pred.flow_right_px[i]);
+    }
+    // Features without a stereo point move with the median predicted flow.
+    const Eigen::Vector2d med_l = MedianFlow(all_l), med_r = MedianFlow(all_r);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (known[i]) continue;
+      pred.flow_left_px[i] = med_l;
+      pred.flow_right_px[i] = med_r;
+    }
+    step.timings.matching_ms += MsSince(t0);
+    track(&pred);
+    tracked_with_prediction = step.egomotion.IsUsable();
   }
-  step.timings.matching_ms += MsSince(t0);
-  t0 = Clock::now();
-  const Transform prior = last_T_C_Ckf_.value_or(Transform::Identity());
-  step.egomotion = EstimateEgomotion(corr, rig_, options_.egomotion, &prior);
-  step.timings.egomotion_ms += MsSince(t0);
+  if (!tracked_with_prediction) {
+    const EgomotionSummary predicted = step.egomotion;
+    const std::vector<QuadMatch> predicted_quads = quads;
+    const std::vector<MotionCorrespondence> predicted_corr = corr;
+    const std::vector<int> predicted_corr_quad = corr_quad;
+    track(nullptr);
+    // Keep the prediction's result when the wide window did no better.
+    if (options_.predict_flow && predicted.IsUsable() &&
+        (!step.egomotion.IsUsable() || step.egomotion.num_inliers <= predicted.num_inliers)) {
+      step.egomotion = predicted;
+      quads = predicted_quads;
+      corr = predicted_corr;
+      corr_quad = predicted_corr_quad;
+      step.num_circular_matches = static_cast<int>(quads.size());
+    }
+  }
 
   if (step.egomotion.IsUsable()) {
     step.mode = OdometryMode::kTracked;
@@ -162,7 +254,7 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     // image against the keyframe's, no motion prior; 3D from the keyframe's
     // stereo points, the right observation from the current stereo matches.
     compute_cur_points();
-    t0 = Clock::now();
+    auto t0 = Clock::now();
     const std::vector<FeatureMatch> dm =
         MatchDescriptors(keyframe_->features.left, cur.left, options_.reloc_matching);
     step.num_reloc_matches = static_cast<int>(dm.size());
@@ -194,6 +286,12 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
 
   ++frames_since_keyframe_;
   if (step.mode == OdometryMode::kTracked || step.mode == OdometryMode::kRelocalised) {
+    // Frame-to-frame motion for the next prediction; after lost frames (or a
+    // relocalisation, which has no trusted previous frame) the last one is kept.
+    if (step.mode == OdometryMode::kTracked && frames_since_usable_ == 0 && last_T_C_Ckf_) {
+      delta_T_Ccur_Cprev_ = step.egomotion.T_C_Cref * last_T_C_Ckf_->inverse();
+    }
+    frames_since_usable_ = 0;
     last_T_C_Ckf_ = step.egomotion.T_C_Cref;
     const bool weak = step.egomotion.num_inliers < options_.keyframe_min_inliers;
     if (weak || step.mode == OdometryMode::kRelocalised ||
@@ -202,6 +300,8 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
       // Keep the old keyframe if the new one could not be tracked from.
       if (cur_num_points >= options_.egomotion.min_inliers) make_keyframe();
     }
+  } else {
+    ++frames_since_usable_;
   }
   step.timings.total_ms = MsSince(t_start);
   return step;

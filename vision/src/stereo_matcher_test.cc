@@ -75,6 +75,30 @@ TEST(Features, BucketingKeepsAtMostTheBudgetPerCellAndCoversTheImage) {
   EXPECT_EQ(f->descriptors.size(), f->features.size());
 }
 
+TEST(Features, FallbackThresholdFillsOnlyBucketsWithoutStrongCorners) {
+  // Left half: full-contrast texture; right half: the same at 1/12 contrast
+  // (grey levels about 119..137), whose FAST scores fall below 12.
+  cv::Mat img = testing::RandomTexture(320, 240, 5);
+  cv::Mat right = img(cv::Rect(160, 0, 160, 240));
+  right.convertTo(right, CV_8U, 1.0 / 12.0, 128.0 * 11.0 / 12.0);
+  FeatureOptions strong_only;
+  FeatureOptions with_fallback;
+  with_fallback.fallback_fast_threshold = 2;
+  const ImageFeatures a = *ExtractFeatures(img, strong_only);
+  const ImageFeatures b = *ExtractFeatures(img, with_fallback);
+  auto count = [](const ImageFeatures& f, bool left_half) {
+    int n = 0;
+    for (const Feature& p : f.features) n += (p.u < 160) == left_half;
+    return n;
+  };
+  EXPECT_LT(count(a, false), count(a, true) / 10);
+  EXPECT_GT(count(b, false), count(a, true) / 2);  // the weak half now has features
+  // Strong buckets keep exactly the strong corners they had.
+  EXPECT_EQ(count(b, true), count(a, true));
+  with_fallback.fallback_fast_threshold = 12;  // not below fast_threshold
+  EXPECT_FALSE(ExtractFeatures(img, with_fallback).ok());
+}
+
 TEST(Features, RejectsColourAndTinyImages) {
   EXPECT_FALSE(ExtractFeatures(cv::Mat(100, 100, CV_8UC3, cv::Scalar(0)), FeatureOptions{}).ok());
   EXPECT_FALSE(ExtractFeatures(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)), FeatureOptions{}).ok());

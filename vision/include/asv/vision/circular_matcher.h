@@ -49,9 +49,25 @@ struct QuadMatch {
   int distance = 0;                // sum of the SADs of the four legs
 };
 
-// Precondition: prev and cur come from the same rig (same image size).
+// Predicted image motion of each prev-left feature from prev to cur (pixels),
+// e.g. the keyframe's stereo points projected with a constant-velocity motion
+// prediction: flow_left_px[i] for prev.left feature i in the left image and
+// flow_right_px[i] for the same point in the right image. With a prediction,
+// the temporal legs search `radius_px` around the predicted position instead
+// of CircularMatchOptions' wide window around prior_flow_px, so a fast
+// rotation (20 deg/s at 15 Hz moves features about 19 px per frame at 806 px
+// focal length, 130 px after 7 frames) stays matchable and the narrow window
+// admits fewer wrong candidates.
+struct FlowPrediction {
+  std::vector<Eigen::Vector2d> flow_left_px, flow_right_px;  // size prev.left.features
+  int radius_px = 24;
+};
+
+// Precondition: prev and cur come from the same rig (same image size); when
+// `prediction` is given, its vectors have one entry per prev.left feature.
 std::vector<QuadMatch> MatchCircular(const StereoFeatures& prev, const StereoFeatures& cur,
-                                     const CircularMatchOptions& options);
+                                     const CircularMatchOptions& options,
+                                     const FlowPrediction* prediction = nullptr);
 
 struct DescriptorMatchOptions {
   // Best SAD must be at most this and the second best at least min_ratio times it.

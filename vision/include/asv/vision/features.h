@@ -36,6 +36,12 @@ struct Feature {
 struct FeatureOptions {
   // FAST corner threshold on grey levels (0..255); lower gives more candidates.
   int fast_threshold = 12;
+  // When > 0 (and below fast_threshold): corners are detected down to this
+  // threshold, and a bucket keeps them only when it holds no corner of at
+  // least fast_threshold (ORB-SLAM's per-cell fallback). Low-contrast surfaces
+  // (the plant's distant ground at 5 m altitude) then still give features
+  // without diluting well-textured cells with weak corners. 0 disables.
+  int fallback_fast_threshold = 0;
   // Bucketing: the image is cut into cells of this size (pixels) and at most
   // max_per_bucket features of largest response are kept in each cell, so the
   // features cover the whole image (libviso2's bucketing).

@@ -32,7 +32,14 @@
 namespace asv::vision {
 
 struct OdometryOptions {
-  FeatureOptions features;
+  // FAST 12 with a fallback to 6 in buckets without a strong corner (see
+  // FeatureOptions): the plant's low-contrast ground gives about 50 features
+  // at 12 alone and VO fails on 87 % of a 60 s plant-HH flight.
+  FeatureOptions features = [] {
+    FeatureOptions f;
+    f.fallback_fast_threshold = 6;
+    return f;
+  }();
   StereoMatchOptions stereo;
   CircularMatchOptions circular;
   DescriptorMatchOptions reloc_matching;
@@ -48,6 +55,16 @@ struct OdometryOptions {
   // whole-image matching admits more outliers).
   int reloc_min_inliers = 15;
   bool enable_relocalisation = true;
+  // Motion prediction for the circular matching: the keyframe's stereo points
+  // projected with the constant-velocity extrapolation of the last frame-to-
+  // frame motion; the temporal legs then search predicted_radius_px around
+  // the prediction (FlowPrediction). When the predicted search fails (fewer
+  // than keyframe_min_inliers inliers), the wide window of `circular` is tried.
+  bool predict_flow = true;
+  int predicted_radius_px = 24;
+  // Lucas-Kanade refinement of the circular matches on image intensity
+  // (src/lk_refinement.h) before the egomotion; window and tolerances there.
+  bool refine_lk = true;
 
   Status Validate() const;
 };
@@ -106,7 +123,11 @@ class StereoOdometry {
   std::unique_ptr<Keyframe> keyframe_;
   int next_keyframe_id_ = 0;
   int frames_since_keyframe_ = 0;
-  std::optional<Transform> last_T_C_Ckf_;  // motion prior for the next frame
+  std::optional<Transform> last_T_C_Ckf_;  // last usable frame relative to the keyframe
+  // Last frame-to-frame motion p_Ccur = T_Ccur_Cprev * p_Cprev (constant-velocity
+  // model of the prediction) and the frames since the last usable one.
+  Transform delta_T_Ccur_Cprev_ = Transform::Identity();
+  int frames_since_usable_ = 0;
 };
 
 }  // namespace asv::vision

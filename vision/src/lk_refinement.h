@@ -1,0 +1,51 @@
+// Sub-pixel refinement of circular matches by Lucas-Kanade on image intensity
+// (issue 3, "sub-pixel refinement"; libviso2 [6] refines its matches by
+// parabola fitting on the SAD of its sparse descriptors, which locks towards
+// integer pixels: on rendered sequences its 0.3 px residuals made the yaw /
+// lateral-translation ambiguity of a 50 deg camera cost 0.02-0.1 deg per
+// keyframe link). Each leg of a QuadMatch is refined from the keyframe's
+// left feature position: keyframe left -> keyframe right (the disparity of the
+// point), keyframe left -> current left, current left -> current right.
+//
+// Pixels as in features.h; the images are the rectified CV_8UC1 pairs the
+// features came from.
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "asv/core/status.h"
+#include "asv/vision/circular_matcher.h"
+
+namespace asv::vision {
+
+struct LkRefinementOptions {
+  int window_px = 11;           // square LK window (odd, pixels)
+  int max_iterations = 10;
+  double epsilon_px = 0.01;     // stop when the update is below this
+  // A refined position may move at most this far from the descriptor match
+  // (pixels); farther, the descriptor match and LK disagree and the quad is
+  // dropped.
+  double max_shift_px = 1.0;
+  // Stereo legs: the refined right position must stay this close to the left
+  // row (pixels; rectified images).
+  double max_row_error_px = 0.5;
+  Status Validate() const;
+};
+
+// Precomputed LK pyramid (one level with its derivatives) of one image, built
+// once per image and reused by every refinement that starts in it.
+struct LkImage {
+  cv::Mat image;
+  std::vector<cv::Mat> pyramid;
+};
+LkImage MakeLkImage(const cv::Mat& grey, const LkRefinementOptions& options);
+
+// Refines every quad in place; removes the quads whose legs fail. `kf_left`
+// holds the keyframe's left image (the start of every leg but the last).
+void RefineQuadsLk(const LkImage& kf_left, const cv::Mat& kf_right, const LkImage& cur_left,
+                   const cv::Mat& cur_right, const LkRefinementOptions& options,
+                   std::vector<QuadMatch>* quads);
+
+}  // namespace asv::vision
