@@ -32,6 +32,10 @@ int Run(const BenchMapArgs& a) {
   j["octomap_endpoint_mpts_per_s"] = f->octomap_endpoint_mpts;
   j["distance_query_ns"] = f->query_ns;
   j["bytes_per_cube"] = f->bytes_per_cube;
+  j["bytes_per_cube_with_halo"] = f->bytes_per_cube_with_halo;
+  j["cubes"] = f->cubes;
+  j["cubes_with_halo"] = f->cubes_with_halo;
+  j["scratch_bytes"] = f->scratch_bytes;
   j["asv_memory_bytes"] = f->asv_bytes;
   j["octomap_memory_bytes"] = f->octomap_bytes;
   j["repetitions"] = f->repetitions;
@@ -48,8 +52,10 @@ int Run(const BenchMapArgs& a) {
   std::printf("  endpoints only: asv %.1f M points/s, octomap %.1f M points/s\n", f->asv_endpoint_mpts,
               f->octomap_endpoint_mpts);
   std::printf("  DistanceToObstacle: %.1f ns per query\n", f->query_ns);
-  std::printf("  memory: %.2f bytes per allocated cube (%zu bytes; octomap %zu bytes)\n", f->bytes_per_cube,
-              f->asv_bytes, f->octomap_bytes);
+  std::printf("  memory: %.2f bytes per allocated cube after the insert (%zu cubes); %.2f with the distance halo "
+              "(%zu cubes, %zu bytes; octomap %zu bytes); %zu bytes of reusable scratch\n",
+              f->bytes_per_cube, f->cubes, f->bytes_per_cube_with_halo, f->cubes_with_halo, f->asv_bytes,
+              f->octomap_bytes, f->scratch_bytes);
   return 0;
 }
 

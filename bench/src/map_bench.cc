@@ -70,11 +70,15 @@ Result<MapBenchFigures> MeasureMap(int stride, int repetitions) {
     {
       mapping::VoxelGrid g(GridOptions());
       asv.push_back(g.InsertPoints(pts, cloud->origin_W, 0, 0.0).time_ms);
+      f.bytes_per_cube = static_cast<double>(g.MemoryBytes()) / static_cast<double>(g.NumCubes());
+      f.cubes = g.NumCubes();
       const auto t0 = std::chrono::steady_clock::now();
       g.UpdateDistanceField();
       esdf.push_back(MsSince(t0));
-      f.bytes_per_cube = static_cast<double>(g.MemoryBytes()) / static_cast<double>(g.NumCubes());
+      f.bytes_per_cube_with_halo = static_cast<double>(g.MemoryBytes()) / static_cast<double>(g.NumCubes());
+      f.cubes_with_halo = g.NumCubes();
       f.asv_bytes = g.MemoryBytes();
+      f.scratch_bytes = g.ScratchBytes();
     }
     {
       mapping::OctoMapBaseline b(0.1, 10.0);

@@ -61,9 +61,15 @@ Status RasterizeScenario(const Scenario& scenario, const RasterizeOptions& optio
   if (!std::isfinite(options.horizon_m) || !options.horizon_center_W.allFinite()) {
     return Status::InvalidInput("RasterizeScenario: horizon must be finite");
   }
+  if (options.clip_min.hasNaN() || options.clip_max.hasNaN()) {
+    return Status::InvalidInput("RasterizeScenario: clip box has NaN corners");
+  }
   const double res = grid->resolution();
   auto for_cubes_in = [&](const Aabb& box, auto&& f) {
     Aabb b = box;
+    b.min = b.min.cwiseMax(options.clip_min);
+    b.max = b.max.cwiseMin(options.clip_max);
+    if ((b.min.array() > b.max.array()).any()) return;
     if (options.horizon_m > 0.0) {
       b.min = b.min.cwiseMax((options.horizon_center_W.array() - options.horizon_m).matrix());
       b.max = b.max.cwiseMin((options.horizon_center_W.array() + options.horizon_m).matrix());
@@ -75,7 +81,9 @@ Status RasterizeScenario(const Scenario& scenario, const RasterizeOptions& optio
       for (int y = lo.y(); y <= hi.y(); ++y) {
         for (int x = lo.x(); x <= hi.x(); ++x) {
           const Eigen::Vector3d c = grid->CubeCenter({x, y, z});
-          if (WithinHorizon(options, c)) f(c);
+          const bool clipped_in = (c.array() >= options.clip_min.array()).all() &&
+                                  (c.array() <= options.clip_max.array()).all();
+          if (clipped_in && WithinHorizon(options, c)) f(c);
         }
       }
     }

@@ -55,17 +55,19 @@ namespace {
 constexpr int kBrickBits = 3;
 constexpr int kBrickSide = 1 << kBrickBits;          // 8 cubes
 constexpr int kBrickCubes = kBrickSide * kBrickSide * kBrickSide;  // 512
-constexpr int kCubeBytes = 15;
+constexpr int kCubeBytes = 12;
 constexpr std::int64_t kIndexLimit = std::int64_t{1} << 23;  // cube index range [-2^23, 2^23)
 constexpr std::int32_t kBrickBias = 1 << 20;
 
-// Cube layout (15 bytes):
+// Cube layout (12 bytes, in the brick's cube array):
 //   [0]      meta: bits 0-2 state, bit 3 observed, bit 4 end mark, bit 5 ray mark, bit 6 has camera
 //   [1]      inliers (saturating at 255)
 //   [2..5]   last camera position: 3 x 10-bit signed offsets from the cube centre (biased by 512)
 //   [6..8]   last update time, 10 ms ticks (24 bits, saturating)
 //   [9..11]  odometer at last update, 1 cm ticks (24 bits, saturating)
-//   [12..14] offset to the nearest obstacle cube in cubes, int8 x 3; x = -128: none
+// Distance site (3 bytes, in the brick's site array, so that bricks of the
+// distance halo need no cube array): offset to the nearest obstacle cube in
+// cubes, int8 x 3; x = -128: none.
 constexpr std::uint8_t kStateMask = 0x07;
 constexpr std::uint8_t kObserved = 0x08;
 constexpr std::uint8_t kEndMark = 0x10;
@@ -86,20 +88,21 @@ inline void Put24(std::uint8_t* p, std::uint32_t v) {
   p[1] = static_cast<std::uint8_t>(v >> 8);
   p[2] = static_cast<std::uint8_t>(v >> 16);
 }
-inline bool HasSite(const std::uint8_t* c) { return static_cast<std::int8_t>(c[12]) != kNoSite; }
-inline Eigen::Vector3i SiteOffset(const std::uint8_t* c) {
-  return {static_cast<std::int8_t>(c[12]), static_cast<std::int8_t>(c[13]), static_cast<std::int8_t>(c[14])};
+inline bool HasSite(const std::int8_t* s) { return s[0] != kNoSite; }
+inline Eigen::Vector3i SiteOffset(const std::int8_t* s) { return {s[0], s[1], s[2]}; }
+inline void PutSite(std::int8_t* s, const Eigen::Vector3i& o) {
+  s[0] = static_cast<std::int8_t>(o.x());
+  s[1] = static_cast<std::int8_t>(o.y());
+  s[2] = static_cast<std::int8_t>(o.z());
 }
-inline void PutSite(std::uint8_t* c, const Eigen::Vector3i& o) {
-  c[12] = static_cast<std::uint8_t>(static_cast<std::int8_t>(o.x()));
-  c[13] = static_cast<std::uint8_t>(static_cast<std::int8_t>(o.y()));
-  c[14] = static_cast<std::uint8_t>(static_cast<std::int8_t>(o.z()));
-}
-inline void ClearSite(std::uint8_t* c) { c[12] = static_cast<std::uint8_t>(kNoSite); }
+inline void ClearSite(std::int8_t* s) { s[0] = kNoSite; }
 
 struct Brick {
   Eigen::Vector3i index;  // brick index: cube index >> 3
-  std::uint8_t data[kBrickCubes * kCubeBytes];
+  // kBrickCubes x kCubeBytes; null for a brick of the distance halo that holds
+  // no observed cube (its cubes read as the initial state).
+  std::unique_ptr<std::uint8_t[]> data;
+  std::int8_t site[kBrickCubes * 3];  // nearest-obstacle offsets, 3 per cube
 };
 
 inline int LocalIndex(const Eigen::Vector3i& ci) {
@@ -117,12 +120,16 @@ inline std::uint64_t PackKey(const Eigen::Vector3i& b) {
 // 26-neighbourhood offsets.
 struct Neighbours {
   std::array<Eigen::Vector3i, 26> d;
+  std::array<int, 26> local;  // the change of LocalIndex for a step d inside a brick
   Neighbours() {
     int n = 0;
     for (int z = -1; z <= 1; ++z)
       for (int y = -1; y <= 1; ++y)
         for (int x = -1; x <= 1; ++x)
-          if (x || y || z) d[n++] = Eigen::Vector3i(x, y, z);
+          if (x || y || z) {
+            d[n] = Eigen::Vector3i(x, y, z);
+            local[n++] = x + y * kBrickSide + z * kBrickSide * kBrickSide;
+          }
   }
 };
 const Neighbours kNeighbours;
@@ -135,18 +142,30 @@ struct VoxelGrid::Impl {
   double cam_quantum = 0.02;  // metres per step of the stored camera offset
   int max_d_cubes = 30;
   int max_d2 = 900;           // squared, in cubes
+  // Sites are propagated only into cubes within [clip_lo, clip_hi] (distance_clip).
+  Eigen::Vector3i clip_lo, clip_hi;
   std::vector<std::unique_ptr<Brick>> bricks;
+  std::size_t data_bricks = 0;       // bricks with a cube array
+  std::vector<std::uint8_t> proto;   // a fresh brick's cube array (initial state)
   // Open-addressing hash (linear probing) from packed brick key to index in bricks.
   std::vector<std::uint64_t> keys;
   std::vector<std::uint32_t> vals;
-  int hash_shift = 64 - 10;
+  int hash_shift = 64 - 6;
   // Pending distance-field changes.
   std::vector<Eigen::Vector3i> added, removed;
   // Scratch (reused between calls).
   std::vector<std::uint8_t*> marked;
   std::vector<std::uint32_t> marked_point;
   std::vector<Eigen::Vector3i> marked_index;
-  std::vector<Eigen::Vector3i> queue, raise_queue;
+  std::vector<Eigen::Vector3i> raise_queue;
+  // The lower wave's bucket queue (Dial): entry d2 = squared distance in cubes
+  // of the site the cube had when pushed; buckets[d2], d2 in [0, max_d2].
+  struct Wave {
+    std::uint32_t brick;  // index into bricks
+    std::uint16_t local;  // LocalIndex of the cube in its brick
+    std::uint16_t d2;     // <= 127^2 * 3 < 2^16
+  };
+  std::vector<std::vector<Wave>> buckets;
 
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
 
@@ -158,21 +177,39 @@ struct VoxelGrid::Impl {
     opt.max_distance_m = std::clamp(o.max_distance_m, res, 127.0 * res);
     max_d_cubes = static_cast<int>(std::floor(opt.max_distance_m * inv_res + 1e-9));
     max_d2 = max_d_cubes * max_d_cubes;
-    keys.assign(1024, kEmpty);
-    vals.assign(1024, 0);
+    buckets.resize(static_cast<std::size_t>(max_d2) + 1);
+    keys.assign(64, kEmpty);
+    vals.assign(64, 0);
+    proto.assign(kBrickCubes * kCubeBytes, 0);
+    for (int i = 0; i < kBrickCubes; ++i) proto[i * kCubeBytes] = static_cast<std::uint8_t>(opt.initial_state);
+    constexpr int lim = static_cast<int>(kIndexLimit);
+    clip_lo = Eigen::Vector3i::Constant(-lim);
+    clip_hi = Eigen::Vector3i::Constant(lim - 1);
+    if (o.distance_clip_min.allFinite() && o.distance_clip_max.allFinite()) {
+      Eigen::Vector3i lo, hi;
+      if (Index(o.distance_clip_min, &lo) && Index(o.distance_clip_max, &hi)) {
+        clip_lo = lo;
+        clip_hi = hi;
+      }
+    }
   }
 
   std::size_t Slot(std::uint64_t key) const {
     return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> hash_shift);
   }
 
-  Brick* FindBrick(const Eigen::Vector3i& b) const {
+  static constexpr std::uint32_t kNoBrick = ~std::uint32_t{0};
+  std::uint32_t FindBrickIndex(const Eigen::Vector3i& b) const {
     const std::uint64_t key = PackKey(b);
     const std::size_t mask = keys.size() - 1;
     for (std::size_t s = Slot(key);; s = (s + 1) & mask) {
-      if (keys[s] == key) return bricks[vals[s]].get();
-      if (keys[s] == kEmpty) return nullptr;
+      if (keys[s] == key) return vals[s];
+      if (keys[s] == kEmpty) return kNoBrick;
     }
+  }
+  Brick* FindBrick(const Eigen::Vector3i& b) const {
+    const std::uint32_t i = FindBrickIndex(b);
+    return i == kNoBrick ? nullptr : bricks[i].get();
   }
 
   void Rehash() {
@@ -190,20 +227,28 @@ struct VoxelGrid::Impl {
     vals[s] = v;
   }
 
-  Brick* GetBrick(const Eigen::Vector3i& b) {
-    if (Brick* f = FindBrick(b)) return f;
+  // The index of brick b, allocated (without a cube array) when missing.
+  std::uint32_t GetSiteBrickIndex(const Eigen::Vector3i& b) {
+    if (const std::uint32_t f = FindBrickIndex(b); f != kNoBrick) return f;
     if (2 * (bricks.size() + 1) > keys.size()) Rehash();
-    auto brick = std::make_unique<Brick>();
+    auto brick = std::unique_ptr<Brick>(new Brick);  // default-initialised: sites set below
     brick->index = b;
-    for (int i = 0; i < kBrickCubes; ++i) {
-      std::uint8_t* c = brick->data + i * kCubeBytes;
-      std::memset(c, 0, kCubeBytes);
-      c[0] = static_cast<std::uint8_t>(opt.initial_state);
-      ClearSite(c);
-    }
-    Insert(PackKey(b), static_cast<std::uint32_t>(bricks.size()));
+    std::memset(brick->site, kNoSite, sizeof(brick->site));  // every byte -128: x = -128 marks "none"
+    const auto i = static_cast<std::uint32_t>(bricks.size());
+    Insert(PackKey(b), i);
     bricks.push_back(std::move(brick));
-    return bricks.back().get();
+    return i;
+  }
+  Brick* GetSiteBrick(const Eigen::Vector3i& b) { return bricks[GetSiteBrickIndex(b)].get(); }
+  // The brick b with its cube array, allocated when missing.
+  Brick* GetBrick(const Eigen::Vector3i& b) {
+    Brick* brick = GetSiteBrick(b);
+    if (!brick->data) {
+      brick->data.reset(new std::uint8_t[kBrickCubes * kCubeBytes]);
+      std::memcpy(brick->data.get(), proto.data(), proto.size());
+      ++data_bricks;
+    }
+    return brick;
   }
 
   static bool InRange(const Eigen::Vector3i& ci) {
@@ -222,16 +267,26 @@ struct VoxelGrid::Impl {
     const double x = p.x() * inv_res, y = p.y() * inv_res, z = p.z() * inv_res;
     const double lim = static_cast<double>(kIndexLimit);
     if (!(x >= -lim && x < lim && y >= -lim && y < lim && z >= -lim && z < lim)) return false;
-    *ci = Eigen::Vector3i(FastFloor(x), FastFloor(y), FastFloor(z));
+    // Shifted by 2^23 the values are positive, where truncation is floor (exact:
+    // doubles keep 29 fractional bits at 2^23).
+    constexpr int ilim = static_cast<int>(kIndexLimit);
+    *ci = Eigen::Vector3i(static_cast<int>(x + lim) - ilim, static_cast<int>(y + lim) - ilim,
+                          static_cast<int>(z + lim) - ilim);
     return true;
   }
   Eigen::Vector3d Center(const Eigen::Vector3i& ci) const { return (ci.cast<double>().array() + 0.5) * res; }
 
   const std::uint8_t* Find(const Eigen::Vector3i& ci) const {
     const Brick* b = FindBrick(BrickOf(ci));
-    return b ? b->data + LocalIndex(ci) * kCubeBytes : nullptr;
+    return b && b->data ? b->data.get() + LocalIndex(ci) * kCubeBytes : nullptr;
   }
-  std::uint8_t* Get(const Eigen::Vector3i& ci) { return GetBrick(BrickOf(ci))->data + LocalIndex(ci) * kCubeBytes; }
+  std::uint8_t* Get(const Eigen::Vector3i& ci) {
+    return GetBrick(BrickOf(ci))->data.get() + LocalIndex(ci) * kCubeBytes;
+  }
+  std::int8_t* GetSite(const Eigen::Vector3i& ci) { return GetSiteBrick(BrickOf(ci))->site + LocalIndex(ci) * 3; }
+  bool InClip(const Eigen::Vector3i& ci) const {
+    return (ci.array() >= clip_lo.array()).all() && (ci.array() <= clip_hi.array()).all();
+  }
 
   bool IsObstacleCube(const Eigen::Vector3i& ci) const {
     const std::uint8_t* c = Find(ci);
@@ -370,17 +425,18 @@ struct VoxelGrid::Impl {
   }
 
   // Brings the nearest-obstacle offsets up to date after obstacle changes: a raise
-  // wave clears cubes whose nearest obstacle disappeared, then a lower wave (label
-  // correcting, FIFO) propagates sites to 26-neighbours while it shortens their
-  // distance, up to max_distance (Lau, Sprunk, Burgard 2013, dynamic EDT).
+  // wave clears cubes whose nearest obstacle disappeared, then a lower wave
+  // propagates sites to 26-neighbours while it shortens their distance, up to
+  // max_distance (Lau, Sprunk, Burgard 2013, dynamic EDT). The lower wave runs in
+  // order of distance (a bucket queue over squared cube distances), so a cube is
+  // mostly expanded once even when millions of obstacles arrive together (a
+  // rasterised plant); a FIFO expands the halo's cubes about eight times each.
   void UpdateDistances() {
     if (added.empty() && removed.empty()) return;
-    queue.clear();
     raise_queue.clear();
     for (const Eigen::Vector3i& ci : removed) {
-      std::uint8_t* c = Get(ci);
-      if (StateOf(c) == CellState::kObstacle) continue;  // removed and re-added
-      ClearSite(c);
+      if (StateOf(Get(ci)) == CellState::kObstacle) continue;  // removed and re-added
+      ClearSite(GetSite(ci));
       raise_queue.push_back(ci);
     }
     for (std::size_t h = 0; h < raise_queue.size(); ++h) {
@@ -389,49 +445,80 @@ struct VoxelGrid::Impl {
         const Eigen::Vector3i ni = ci + d;
         Brick* b = FindBrick(BrickOf(ni));
         if (!b) continue;
-        std::uint8_t* n = b->data + LocalIndex(ni) * kCubeBytes;
+        std::int8_t* n = b->site + LocalIndex(ni) * 3;
         if (!HasSite(n)) continue;
         if (!IsObstacleCube(ni + SiteOffset(n))) {
           ClearSite(n);
           raise_queue.push_back(ni);
         } else {
-          queue.push_back(ni);
+          const int d2 = SiteOffset(n).squaredNorm();
+          buckets[static_cast<std::size_t>(std::min(d2, max_d2))].push_back(
+              {FindBrickIndex(BrickOf(ni)), static_cast<std::uint16_t>(LocalIndex(ni)), static_cast<std::uint16_t>(d2)});
         }
       }
     }
     for (const Eigen::Vector3i& ci : added) {
-      std::uint8_t* c = Get(ci);
-      if (StateOf(c) != CellState::kObstacle) continue;
-      PutSite(c, Eigen::Vector3i::Zero());
-      queue.push_back(ci);
+      if (StateOf(Get(ci)) != CellState::kObstacle) continue;
+      const std::uint32_t bi = GetSiteBrickIndex(BrickOf(ci));
+      PutSite(bricks[bi]->site + LocalIndex(ci) * 3, Eigen::Vector3i::Zero());
+      buckets[0].push_back({bi, static_cast<std::uint16_t>(LocalIndex(ci)), 0});
     }
-    for (std::size_t h = 0; h < queue.size(); ++h) {
-      const Eigen::Vector3i ci = queue[h];
-      Brick* cb = FindBrick(BrickOf(ci));
-      std::uint8_t* c = cb->data + LocalIndex(ci) * kCubeBytes;
-      if (!HasSite(c)) continue;
-      const Eigen::Vector3i site = ci + SiteOffset(c);
-      if (!IsObstacleCube(site)) {
-        ClearSite(c);
-        continue;
+    for (int b = 0; b <= max_d2; ++b) {
+      // The bucket may grow while it is expanded (neighbours at the same distance).
+      for (std::size_t h = 0; h < buckets[b].size(); ++h) {
+        const Wave w = buckets[b][h];
+        ExpandSite(w, b);
       }
-      const Eigen::Vector3i lc(ci.x() & 7, ci.y() & 7, ci.z() & 7);
-      const bool interior = lc.minCoeff() >= 1 && lc.maxCoeff() <= 6;
-      for (const Eigen::Vector3i& d : kNeighbours.d) {
-        const Eigen::Vector3i ni = ci + d;
-        const Eigen::Vector3i off = site - ni;
-        const int d2 = off.squaredNorm();
-        if (d2 > max_d2) continue;
-        std::uint8_t* n = interior ? cb->data + LocalIndex(ni) * kCubeBytes : Get(ni);
-        if (HasSite(n) && SiteOffset(n).squaredNorm() <= d2) continue;
-        PutSite(n, off);  // bricks are heap-allocated: c and cb stay valid when Get() allocates
-        queue.push_back(ni);
-      }
+      buckets[b].clear();
     }
     added.clear();
     removed.clear();
-    queue.clear();
     raise_queue.clear();
+    // Pending-change lists of a bulk update are not kept.
+    if (added.capacity() > 4096) std::vector<Eigen::Vector3i>().swap(added);
+    if (removed.capacity() > 4096) std::vector<Eigen::Vector3i>().swap(removed);
+    // A bulk update (a rasterised plant) can leave buckets of hundreds of MB: give them back.
+    std::size_t cap = 0;
+    for (const auto& bu : buckets) cap += bu.capacity();
+    if (cap * sizeof(Wave) > (std::size_t{64} << 20)) {
+      for (auto& bu : buckets) std::vector<Wave>().swap(bu);
+    }
+  }
+
+  // One lower-wave step: the cube of w (pushed with squared distance w.d2, now
+  // in bucket b) offers its site to its 26 neighbours, except those that lie
+  // towards the site (they are reached from cubes nearer to it: brushfire
+  // pruning, about half the neighbours). Stale entries (improved since) are skipped.
+  void ExpandSite(const Wave& w, int b) {
+    Brick* cb = bricks[w.brick].get();
+    std::int8_t* c = cb->site + w.local * 3;
+    const Eigen::Vector3i back = SiteOffset(c);  // site - ci
+    if (!HasSite(c) || back.squaredNorm() != w.d2) return;
+    const Eigen::Vector3i lc(w.local & 7, (w.local >> 3) & 7, w.local >> 6);
+    const Eigen::Vector3i ci = cb->index * kBrickSide + lc;
+    // Interior of its brick and of the clip box: every neighbour is in cb and clipped in.
+    const bool interior = lc.minCoeff() >= 1 && lc.maxCoeff() <= 6 &&
+                          (ci.array() > clip_lo.array()).all() && (ci.array() < clip_hi.array()).all();
+    for (int k = 0; k < 26; ++k) {
+      const Eigen::Vector3i& d = kNeighbours.d[k];
+      if (d.dot(back) > 0) continue;  // towards the site
+      const Eigen::Vector3i off = back - d;  // site - neighbour
+      const int d2 = off.squaredNorm();
+      if (d2 > max_d2) continue;
+      std::uint32_t nb = w.brick;
+      int nl = w.local + kNeighbours.local[k];
+      if (!interior) {
+        const Eigen::Vector3i ni = ci + d;
+        if (!InClip(ni)) continue;
+        nb = GetSiteBrickIndex(BrickOf(ni));  // may allocate: bricks are heap-allocated, cb stays valid
+        nl = LocalIndex(ni);
+      }
+      std::int8_t* n = bricks[nb]->site + nl * 3;
+      if (HasSite(n) && SiteOffset(n).squaredNorm() <= d2) continue;
+      PutSite(n, off);
+      buckets[static_cast<std::size_t>(std::max(d2, b))].push_back(
+          {nb, static_cast<std::uint16_t>(nl), static_cast<std::uint16_t>(d2)});
+    }
   }
 
   void SetStateNoUpdate(const Eigen::Vector3d& p_W, CellState s);
@@ -439,8 +526,10 @@ struct VoxelGrid::Impl {
   double Distance(const Eigen::Vector3d& p) const {
     Eigen::Vector3i ci;
     if (!Index(p, &ci)) return opt.max_distance_m;
-    const std::uint8_t* c = Find(ci);
-    if (!c || !HasSite(c)) return opt.max_distance_m;
+    const Brick* b = FindBrick(BrickOf(ci));
+    if (!b) return opt.max_distance_m;
+    const std::int8_t* c = b->site + LocalIndex(ci) * 3;
+    if (!HasSite(c)) return opt.max_distance_m;
     const Eigen::Vector3i o = SiteOffset(c);
     return std::min(std::sqrt(static_cast<double>(o.squaredNorm())) * res, opt.max_distance_m);
   }
@@ -479,6 +568,9 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
   // Pass 1: group the points by end cube (the first point of each cube is its ray's end).
   Brick* cache = nullptr;
   Eigen::Vector3i cache_index(0, 0, 0);
+  // Neighbouring pixels of a depth image mostly fall into the cube of the point
+  // before: that cube is marked already.
+  Eigen::Vector3i last(std::numeric_limits<int>::min(), 0, 0);
   for (std::size_t i = 0; i < points_W.size(); ++i) {
     const Eigen::Vector3d& p = points_W[i];
     if (!p.allFinite()) {
@@ -490,12 +582,14 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
       ++st.skipped_range;
       continue;
     }
+    if (ci == last) continue;
+    last = ci;
     const Eigen::Vector3i bi = BrickOf(ci);
     if (!cache || bi != cache_index) {
       cache = m.GetBrick(bi);
       cache_index = bi;
     }
-    std::uint8_t* c = cache->data + LocalIndex(ci) * kCubeBytes;
+    std::uint8_t* c = cache->data.get() + LocalIndex(ci) * kCubeBytes;
     if (c[0] & kEndMark) continue;
     c[0] |= kEndMark;
     m.marked.push_back(c);
@@ -523,7 +617,7 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
           cache = m.GetBrick(Eigen::Vector3i(bx, by, bz));
         }
         std::uint8_t* c =
-            cache->data + ((x & 7) | ((y & 7) << kBrickBits) | ((z & 7) << (2 * kBrickBits))) * kCubeBytes;
+            cache->data.get() + ((x & 7) | ((y & 7) << kBrickBits) | ((z & 7) << (2 * kBrickBits))) * kCubeBytes;
         if (c[0] & (kEndMark | kRayMark)) return;
         c[0] |= kRayMark;
         m.marked.push_back(c);
@@ -597,8 +691,9 @@ std::size_t VoxelGrid::Vanish(SimTimeNs now, double odometer_m) {
   const std::uint32_t now_o = Impl::OdoTicks(odometer_m);
   std::size_t n = 0;
   for (auto& b : m.bricks) {
+    if (!b->data) continue;
     for (int i = 0; i < kBrickCubes; ++i) {
-      std::uint8_t* c = b->data + i * kCubeBytes;
+      std::uint8_t* c = b->data.get() + i * kCubeBytes;
       const CellState s = StateOf(c);
       if (s != CellState::kOccupied && s != CellState::kObstacle) continue;
       const double age_s = (static_cast<double>(now_t) - Get24(c + 6)) * 0.01;
@@ -715,12 +810,14 @@ Eigen::Vector3i VoxelGrid::CubeIndex(const Eigen::Vector3d& p_W) const {
 }
 Eigen::Vector3d VoxelGrid::CubeCenter(const Eigen::Vector3i& index) const { return impl_->Center(index); }
 std::size_t VoxelGrid::NumCubes() const { return impl_->bricks.size() * kBrickCubes; }
+std::size_t VoxelGrid::NumMapCubes() const { return impl_->data_bricks * kBrickCubes; }
 
 std::array<std::size_t, kNumCellStates> VoxelGrid::CountByState() const {
   std::array<std::size_t, kNumCellStates> n{};
   for (const auto& b : impl_->bricks) {
+    if (!b->data) continue;
     for (int i = 0; i < kBrickCubes; ++i) {
-      const std::uint8_t* c = b->data + i * kCubeBytes;
+      const std::uint8_t* c = b->data.get() + i * kCubeBytes;
       if (c[0] & kObserved) ++n[static_cast<int>(StateOf(c))];
     }
   }
@@ -730,16 +827,24 @@ std::array<std::size_t, kNumCellStates> VoxelGrid::CountByState() const {
 std::size_t VoxelGrid::MemoryBytes() const {
   const Impl& m = *impl_;
   return m.bricks.size() * (sizeof(Brick) + sizeof(std::unique_ptr<Brick>)) +
-         m.keys.capacity() * sizeof(std::uint64_t) + m.vals.capacity() * sizeof(std::uint32_t) +
-         (m.queue.capacity() + m.raise_queue.capacity() + m.added.capacity() + m.removed.capacity() +
-          m.marked_index.capacity()) * sizeof(Eigen::Vector3i) +
+         m.data_bricks * kBrickCubes * kCubeBytes + m.keys.capacity() * sizeof(std::uint64_t) +
+         m.vals.capacity() * sizeof(std::uint32_t) +
+         (m.added.capacity() + m.removed.capacity()) * sizeof(Eigen::Vector3i) + m.proto.capacity();
+}
+
+std::size_t VoxelGrid::ScratchBytes() const {
+  const Impl& m = *impl_;
+  std::size_t waves = 0;
+  for (const auto& b : m.buckets) waves += b.capacity() * sizeof(Impl::Wave) + sizeof(b);
+  return waves + (m.raise_queue.capacity() + m.marked_index.capacity()) * sizeof(Eigen::Vector3i) +
          m.marked.capacity() * sizeof(std::uint8_t*) + m.marked_point.capacity() * sizeof(std::uint32_t);
 }
 
 void VoxelGrid::ForEachCube(const std::function<void(const CubeInfo&)>& f) const {
   for (const auto& b : impl_->bricks) {
+    if (!b->data) continue;
     for (int i = 0; i < kBrickCubes; ++i) {
-      const std::uint8_t* c = b->data + i * kCubeBytes;
+      const std::uint8_t* c = b->data.get() + i * kCubeBytes;
       if (!(c[0] & kObserved)) continue;
       CubeInfo info;
       info.index = b->index * kBrickSide + Eigen::Vector3i(i & 7, (i >> 3) & 7, i >> 6);

@@ -275,6 +275,41 @@ TEST(VoxelGrid, DistanceFieldMatchesBruteForceOnRandomWorldsWithinOneCube) {
   }
 }
 
+TEST(VoxelGrid, DistanceHaloIsClippedToABoxAndCostsOnlyItsOffsets) {
+  VoxelGridOptions o = Opts();
+  o.max_distance_m = 1.0;
+  o.distance_clip_min = Vector3d(0, 0, 0);
+  o.distance_clip_max = Vector3d(3, 3, 3);
+  VoxelGrid g(o);
+  // A wall of obstacle cubes in the plane x = 1.05, 4 x 4 m (past the clip box in y, z).
+  std::vector<Vector3d> wall;
+  std::set<std::tuple<int, int, int>> obs;
+  for (int j = -5; j < 35; ++j) {
+    for (int k = -5; k < 35; ++k) {
+      wall.push_back(g.CubeCenter(Vector3i(10, j, k)));
+      obs.insert({10, j, k});
+    }
+  }
+  g.SetStates(wall, CellState::kObstacle);
+  RandomStream rng(11);
+  for (int n = 0; n < 300; ++n) {
+    const Vector3d p(rng.Uniform(0, 3), rng.Uniform(0, 3), rng.Uniform(0, 3));
+    const double truth = BruteDistance(obs, g.CubeIndex(p), o.resolution_m, o.max_distance_m);
+    ASSERT_NEAR(g.DistanceToObstacle(p), truth, o.resolution_m + 1e-9) << p.transpose();
+  }
+  // Outside the clip box the field is not kept: queries saturate even next to the wall.
+  EXPECT_DOUBLE_EQ(g.DistanceToObstacle(Vector3d(1.25, 1.05, -0.25)), o.max_distance_m);
+  EXPECT_NEAR(g.DistanceToObstacle(Vector3d(1.25, 1.05, 0.25)), 0.2, 1e-9);
+  // Bricks of the halo (never observed) hold only their 3-byte offsets.
+  ASSERT_LT(g.NumMapCubes(), g.NumCubes());
+  const double halo = static_cast<double>(g.NumCubes() - g.NumMapCubes());
+  // 15 bytes per observed-brick cube plus, per brick, its index, pointers and hash
+  // slots (< 100 bytes, i.e. < 0.2 bytes per cube); 3 bytes per halo cube plus the
+  // same; and a fixed 6 KB (the fresh-brick prototype) and the pending-change lists.
+  EXPECT_LE(static_cast<double>(g.MemoryBytes()),
+            15.2 * static_cast<double>(g.NumMapCubes()) + 3.2 * halo + 8192.0 + 4096.0 * 12.0);
+}
+
 TEST(VoxelGrid, SegmentClearAndFirstObstacleAlongAgainstAWall) {
   VoxelGrid g(Opts());
   std::vector<Vector3d> wall;
@@ -351,6 +386,32 @@ TEST(RasterizeScenario, ObstacleCubesAreExactlyTheCubesTouchingTheSurfaces) {
   ASSERT_TRUE(RasterizeScenario(sc, ro, &h).ok());
   h.ForEachCube([&](const CubeInfo& c) { EXPECT_LE((c.center - cyl.shape.center).norm(), 0.5 + 1e-9); });
   EXPECT_EQ(h.StateAt(box.shape.center + Vector3d(0, 0, 0.5)), CellState::kFree);
+}
+
+TEST(RasterizeScenario, ClipBoxBoundsTheWrittenCubes) {
+  Scenario sc;
+  sc.bounds.min = Vector3d(0, 0, 0);
+  sc.bounds.max = Vector3d(2, 2, 2);
+  SceneObject ground;
+  ground.shape.type = ShapeType::kPlane;
+  ground.shape.center = Vector3d(1, 1, 0);
+  ground.shape.size = Vector3d(10, 10, 0);
+  ground.shape.normal = Vector3d(0, 0, 1);
+  sc.objects = {ground};
+  VoxelGrid g(Opts());
+  RasterizeOptions ro;
+  ro.clip_min = Vector3d(-0.5, -0.5, -0.5);
+  ro.clip_max = Vector3d(2.5, 2.5, 2.5);
+  ASSERT_TRUE(RasterizeScenario(sc, ro, &g).ok());
+  std::size_t n = 0;
+  g.ForEachCube([&](const CubeInfo& c) {
+    EXPECT_TRUE((c.center.array() >= -0.5).all() && (c.center.array() <= 2.5).all()) << c.center.transpose();
+    ++n;
+  });
+  // The plane z = 0 lies on cube faces: both layers z in [-0.1, 0) and [0, 0.1), 30 x 30 cubes each.
+  EXPECT_EQ(n, 2u * 30u * 30u);
+  ro.clip_min = Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_FALSE(RasterizeScenario(sc, ro, &g).ok());
 }
 
 }  // namespace

@@ -37,7 +37,15 @@ Result<ScenarioMap> BuildScenarioMap(const Scenario& scenario, const ScenarioMap
     go.initial_state = mapping::CellState::kFree;  // whole map known: unobstructed space is free
     ASV_RETURN_IF_ERROR(go.Validate());
     out.grid = std::make_unique<mapping::VoxelGrid>(go);
-    mapping::RasterizeOptions ro;  // everywhere, obstacles only
+    // The planner never leaves the bounds: the distance field is kept inside them,
+    // and only obstacles within max_distance of them (that can be nearest to a
+    // point inside) are rasterised. This keeps the plant's 130 x 130 m ground
+    // plane from costing a halo below the ground and past the bounds.
+    go.distance_clip_min = scenario.bounds.min;
+    go.distance_clip_max = scenario.bounds.max;
+    mapping::RasterizeOptions ro;  // obstacles only
+    ro.clip_min = (scenario.bounds.min.array() - options.max_distance_m).matrix();
+    ro.clip_max = (scenario.bounds.max.array() + options.max_distance_m).matrix();
     ASV_RETURN_IF_ERROR(mapping::RasterizeScenario(scenario, ro, out.grid.get()));
     out.map = std::make_unique<VoxelGridMap>(out.grid.get(), scenario.bounds);
   }

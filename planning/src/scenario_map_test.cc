@@ -60,14 +60,16 @@ TEST(VoxelGridMap, FoldsCubeStatesAndUsesTheGridDistances) {
 
 TEST(BuildScenarioMap, ChoosesTheGridForSmallScenesAndGeometryForLargeOnes) {
   Scenario sc = OneBox();
-  auto small = BuildScenarioMap(sc);
+  ScenarioMapOptions wide;
+  wide.max_distance_m = 3.0;
+  auto small = BuildScenarioMap(sc, wide);
   ASSERT_TRUE(small.ok()) << small.status().message();
   EXPECT_EQ(small->kind, ScenarioMapKind::kVoxelGrid);  // 5e4 cubes
   EXPECT_NE(small->grid, nullptr);
   // The box face x = 4 rasterised into cubes: centre-to-centre distance within a cube
   // of the exact 2 m.
   EXPECT_NEAR(small->map->DistanceToObstacle(V(2.05, 5.05, 2.05)), 2.0, 0.1 + 1e-9);
-  sc.bounds.max = V(1000, 1000, 50);
+  sc.bounds.max = V(1000, 1000, 50);  // 5e9 cubes at 0.1 m: over kAuto's 2e9
   ScenarioMapOptions o;
   auto large = BuildScenarioMap(sc, o);
   ASSERT_TRUE(large.ok());

@@ -34,8 +34,14 @@ struct MapBenchFigures {
   double asv_endpoint_mpts = 0.0;      // endpoint-only insertion, million points per second
   double octomap_endpoint_mpts = 0.0;  // OctoMap's updateNode loop, million points per second
   double query_ns = 0.0;        // DistanceToObstacle per call, random points in the room
-  double bytes_per_cube = 0.0;  // MemoryBytes / NumCubes after the insert
-  std::size_t octomap_bytes = 0, asv_bytes = 0;
+  // Memory per allocated cube: right after the insert (observed bricks only, 12-byte
+  // cube + 3-byte offset + brick and hash overhead), and after the distance-field
+  // update (which adds halo bricks holding only 3-byte offsets).
+  double bytes_per_cube = 0.0;
+  double bytes_per_cube_with_halo = 0.0;
+  std::size_t cubes = 0, cubes_with_halo = 0;
+  std::size_t scratch_bytes = 0;  // reusable per-call buffers (VoxelGrid::ScratchBytes), not map storage
+  std::size_t octomap_bytes = 0, asv_bytes = 0;  // asv_bytes: with the halo
   int repetitions = 0;
 };
 

@@ -11,8 +11,10 @@
 // indexing that PCL's VoxelGrid and OctoMap (key = floor(p / r) + 2^15) use.
 //
 // Storage (voxblox-like): hashed bricks of 8^3 cubes, allocated on first write,
-// so only observed space (plus the distance halo, below) costs memory. A cube is
-// 15 packed bytes. Extent limits: cube indices must lie in [-2^23, 2^23) on every
+// so only observed space (plus the distance halo, below) costs memory. An observed
+// brick's cube is 15 bytes (12 packed map bytes and a 3-byte distance offset); a
+// brick of the distance halo that holds no observed cube stores only the offsets,
+// 3 bytes per cube. Extent limits: cube indices must lie in [-2^23, 2^23) on every
 // axis (+-838 km at 0.1 m); points outside are skipped and counted as out of range.
 // Time stamps saturate after 46.6 h of simulated time (10 ms ticks in 24 bits),
 // odometer stamps after 167 km (1 cm ticks in 24 bits).
@@ -22,7 +24,8 @@
 // mutating call (raise/lower wavefronts in the manner of Lau et al.'s dynamic
 // EDT). Distances are centre-to-centre: from the centre of the cube containing the
 // query point to the centre of the nearest obstacle cube (0 inside an obstacle).
-// Bricks inside that halo are allocated even if unobserved.
+// Bricks inside that halo are allocated (offsets only) even if unobserved; the
+// halo can be clipped to a box (distance_clip_*), e.g. the planner's bounds.
 //
 // Obstacle-ness: only kObstacle blocks. kOccupied (below the inlier threshold),
 // kTarget and kIgnored do not block; kUnknown does not block either (use
@@ -36,6 +39,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -91,6 +95,13 @@ struct VoxelGridOptions {
   // UpdateDistanceField() (e.g. to measure insertion alone); queries in between
   // see the previous field.
   bool update_distance_field = true;
+  // The distance field is kept only for cubes whose index lies within the cubes
+  // of these two corners (W, metres); elsewhere queries saturate at max_distance_m.
+  // Non-finite (the default): everywhere. For wide scenes such as the 100 x 100 m
+  // plant, clipping to the planning bounds keeps the halo of the ground plane
+  // from extending below the ground and past the bounds.
+  Eigen::Vector3d distance_clip_min = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Vector3d distance_clip_max = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
 
   Status Validate() const;
 };
@@ -170,13 +181,19 @@ class VoxelGrid {
   double resolution() const;
   Eigen::Vector3i CubeIndex(const Eigen::Vector3d& p_W) const;
   Eigen::Vector3d CubeCenter(const Eigen::Vector3i& index) const;
-  // Allocated cubes (bricks x 512).
+  // Allocated cubes (bricks x 512), with map storage or distance offsets only.
   std::size_t NumCubes() const;
+  // Cubes with map storage (bricks holding an observed cube, x 512).
+  std::size_t NumMapCubes() const;
   // Observed cubes by state, indexed by CellState; never-observed allocated cubes
   // (brick fill, distance halo) are not counted.
   std::array<std::size_t, kNumCellStates> CountByState() const;
-  // Bytes held by the grid (bricks, hash table, distance-update queues' capacity).
+  // Bytes of the map (bricks, cube arrays, hash table, pending distance changes).
   std::size_t MemoryBytes() const;
+  // Bytes of the reusable per-call work buffers (endpoint grouping, ray marks,
+  // distance wavefronts), kept between calls to avoid reallocation; they grow
+  // with the largest cloud inserted, not with the map.
+  std::size_t ScratchBytes() const;
   // Calls f for every observed cube (any state set by a point, ray or SetState).
   // Order: brick allocation order, then x fastest within a brick.
   void ForEachCube(const std::function<void(const CubeInfo&)>& f) const;
@@ -195,6 +212,11 @@ struct RasterizeOptions {
   // Also write observed-free cubes inside scenario.bounds (within the horizon).
   // Off: only obstacle cubes are written (free is then the grid's initial state).
   bool mark_free = false;
+  // Only cubes whose centre lies in this box (W, metres) are written; by default
+  // everywhere. A planner that never leaves its bounds clips to the bounds grown
+  // by the grid's max_distance_m (the obstacles that can be nearest to a point inside).
+  Eigen::Vector3d clip_min = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Vector3d clip_max = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
 };
 
 // Fills the grid from exact scene geometry (core/scenario.h): kObstacle for every

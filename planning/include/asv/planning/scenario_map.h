@@ -22,10 +22,14 @@ enum class ScenarioMapKind {
 struct ScenarioMapOptions {
   ScenarioMapKind kind = ScenarioMapKind::kAuto;
   double resolution_m = 0.10;   // the paper's cubes
-  double max_distance_m = 3.0;  // distance saturation (>= clearance + cost influence)
-  // kAuto's limit: 2e7 cubes (e.g. 200 x 100 x 100 m at 1 m, 27 x 27 x 27 m at
-  // 0.1 m); the plant at 0.1 m is 5e8.
-  double max_grid_cubes = 2e7;
+  // Distance saturation, metres: at least the free-flight clearance (0.369 m) plus
+  // the cost's obstacle influence (1 m). The grid's halo, and so its build time,
+  // grows with it.
+  double max_distance_m = 1.5;
+  // kAuto's limit on the cubes inside the bounds: 2e9 (the plant's 100 x 100 x 50 m
+  // at 0.1 m is 5e8; the grid stores only the surfaces and their distance halo
+  // inside the bounds, about 460 MB and a few seconds for the plant).
+  double max_grid_cubes = 2e9;
 };
 
 struct ScenarioMap {
