@@ -6,6 +6,7 @@
 //  3. the static sequence V1_01_first10: estimated motion below 2 cm and 0.5 deg.
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -112,6 +113,8 @@ void CheckPair(int a, int b) {
   const asv::Transform rel_gt = gt[a].T_W_B.inverse() * gt[b].T_W_B;
   const asv::Transform err = rel_gt.inverse() * rel_est;
   // The tolerance: 3 deg and 0.10 m on a 15..38 deg, 0.3..0.4 m motion.
+  std::printf("pair %d/%d: rotation error %.3f deg, translation error %.4f m\n", a, b,
+              asv::RadToDeg(asv::RotationAngle(err)), (rel_est.translation() - rel_gt.translation()).norm());
   EXPECT_LT(asv::RadToDeg(asv::RotationAngle(err)), 3.0);
   EXPECT_LT((rel_est.translation() - rel_gt.translation()).norm(), 0.10);
   // The first pose is the ground truth's (known start).
@@ -123,10 +126,7 @@ void CheckPair(int a, int b) {
   fs::remove_all(root);
 }
 
-// Not met yet: relocalisation on pair 0/1 (37.5 deg) lands at 3.03 deg / 0.12 m
-// (measured 2026-12-14), just outside the 3 deg / 0.10 m; disabled so
-// the suite stays green until the relocalisation is tightened.
-TEST(VisionVoEuroc, DISABLED_ReplayRecoversTheWideBaselineMotionOfPairs0And1) { CheckPair(0, 1); }
+TEST(VisionVoEuroc, ReplayRecoversTheWideBaselineMotionOfPairs0And1) { CheckPair(0, 1); }
 TEST(VisionVoEuroc, ReplayRecoversTheWideBaselineMotionOfPairs2And3) { CheckPair(2, 3); }
 
 TEST(VisionVoEuroc, StaticSequenceReportsNoMotion) {

@@ -35,6 +35,14 @@ void AddBenchVoCommand(CLI::App& root, CommandTable& table) {
     j["egomotion_ms_median"] = r.egomotion_ms_median;
     j["filter_ms_median"] = r.filter_ms_median;
     j["inliers_median"] = r.inliers_median;
+    j["features_ms_p95"] = r.features_ms_p95;
+    j["matching_ms_p95"] = r.matching_ms_p95;
+    j["egomotion_ms_p95"] = r.egomotion_ms_p95;
+    j["tail_features_ms"] = r.tail_features_ms;
+    j["tail_matching_ms"] = r.tail_matching_ms;
+    j["tail_egomotion_ms"] = r.tail_egomotion_ms;
+    j["vo_cpu_ms_median"] = r.vo_cpu_ms_median;
+    j["vo_cpu_ms_p95"] = r.vo_cpu_ms_p95;
     j["vo_failures"] = r.vo_failures;
     j["frames"] = r.frames;
     j["scenario"] = opt->scenario;

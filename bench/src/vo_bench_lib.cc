@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include <fmt/format.h>
 
@@ -50,19 +51,33 @@ Result<VoBenchSequence> RenderVoBenchSequence(const VoBenchOptions& o) {
   return seq;
 }
 
+namespace {
+
+// CPU time consumed by the calling thread, milliseconds.
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+}  // namespace
+
 VoBenchResult TimeVo(const VoBenchSequence& seq, std::uint64_t seed) {
   using Clock = std::chrono::steady_clock;
   vision::VoPoseSourceOptions vo_opt;
   vo_opt.odometry.egomotion.seed = seed;
   if (!seq.frames.empty() && seq.frames.front().T_W_B_true) vo_opt.T_W_B_initial = *seq.frames.front().T_W_B_true;
   vision::VoPoseSource vo(seq.rig, vo_opt);
-  std::vector<double> total, feat, match, ego, filt, inl;
+  std::vector<double> total, cpu, feat, match, ego, filt, inl;
   for (std::size_t i = 0; i < seq.frames.size(); ++i) {
+    const double c0 = ThreadCpuMs();
     const auto t0 = Clock::now();
     auto e = vo.Update(seq.frames[i]);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    const double cpu_ms = ThreadCpuMs() - c0;
     if (!e.ok() || i == 0) continue;
     total.push_back(ms);
+    cpu.push_back(cpu_ms);
     feat.push_back(e->timings.features_ms);
     match.push_back(e->timings.matching_ms);
     ego.push_back(e->timings.egomotion_ms);
@@ -79,6 +94,23 @@ VoBenchResult TimeVo(const VoBenchSequence& seq, std::uint64_t seed) {
   r.egomotion_ms_median = SamplePercentile(ego, 0.5);
   r.filter_ms_median = SamplePercentile(filt, 0.5);
   r.inliers_median = SamplePercentile(inl, 0.5);
+  r.features_ms_p95 = SamplePercentile(feat, 0.95);
+  r.matching_ms_p95 = SamplePercentile(match, 0.95);
+  r.egomotion_ms_p95 = SamplePercentile(ego, 0.95);
+  std::vector<double> tf, tm, te;
+  for (std::size_t k = 0; k < total.size(); ++k) {
+    if (total[k] < r.vo_ms_p95) continue;
+    tf.push_back(feat[k]);
+    tm.push_back(match[k]);
+    te.push_back(ego[k]);
+  }
+  if (!tf.empty()) {
+    r.tail_features_ms = SamplePercentile(tf, 0.5);
+    r.tail_matching_ms = SamplePercentile(tm, 0.5);
+    r.tail_egomotion_ms = SamplePercentile(te, 0.5);
+  }
+  r.vo_cpu_ms_median = SamplePercentile(cpu, 0.5);
+  r.vo_cpu_ms_p95 = SamplePercentile(cpu, 0.95);
   r.vo_failures = vo.vo_failures();
   r.renderer = seq.renderer;
   return r;

@@ -123,8 +123,10 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     compute_cur_points();
     auto kf = std::make_unique<Keyframe>();
     if (options_.refine_lk) {
-      // Copies: the caller may reuse its image buffers for the next frame.
-      kf->left_lk = MakeLkImage(left.clone(), lk_options);
+      // The pyramid holds its own (bordered) copy of the image; the images are
+      // copied because the caller may reuse its buffers for the next frame.
+      kf->left_lk = get_cur_lk();
+      kf->left_lk.image = left.clone();
       kf->right = right.clone();
     }
     kf->id = next_keyframe_id_++;
@@ -213,7 +215,27 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
       all_l.push_back(pred.flow_left_px[i]);
       all_r.push_back(pred.flow_right_px[i]);
     }
-    // Features without a stereo point move with the median predicted flow.
+    // Features without a stereo point are predicted as if at the median depth
+    // of those with one (exact for the rotation, approximate for the parallax).
+    std::vector<double> depths;
+    for (const auto& p : keyframe_->points_C) {
+      if (p) depths.push_back(p->z());
+    }
+    if (!depths.empty()) {
+      std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
+      const double z_med = depths[depths.size() / 2];
+      for (std::size_t i = 0; i < n; ++i) {
+        if (known[i]) continue;
+        const Eigen::Vector3d p = cam.Backproject(keyframe_->features.left.features[i].uv, z_med);
+        const Eigen::Vector3d q = prior * p;
+        const auto l0 = cam.Project(p), r0 = cam.Project(p - b);
+        const auto l1 = cam.Project(q), r1 = cam.Project(q - b);
+        if (!l0 || !r0 || !l1 || !r1) continue;
+        pred.flow_left_px[i] = *l1 - *l0;
+        pred.flow_right_px[i] = *r1 - *r0;
+        known[i] = true;
+      }
+    }
     const Eigen::Vector2d med_l = MedianFlow(all_l), med_r = MedianFlow(all_r);
     for (std::size_t i = 0; i < n; ++i) {
       if (known[i]) continue;
@@ -296,6 +318,26 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     const bool weak = step.egomotion.num_inliers < options_.keyframe_min_inliers;
     if (weak || step.mode == OdometryMode::kRelocalised ||
         frames_since_keyframe_ >= options_.keyframe_max_frames) {
+      if (step.mode == OdometryMode::kTracked && !have_cur_points) {
+        // The new keyframe's stereo points come from the inlier tracks (their
+        // current disparity at the matched feature), not from a whole-image
+        // stereo matching: that would double the cost of a keyframe frame.
+        const auto t0 = Clock::now();
+        cur_points.assign(cur.left.features.size(), std::nullopt);
+        cur_right.assign(cur.left.features.size(), Eigen::Vector2d::Zero());
+        for (int k : step.egomotion.inliers) {
+          const QuadMatch& q = quads[corr_quad[k]];
+          const Eigen::Vector2d& uv = cur.left.features[q.index_left_cur].uv;
+          const auto tp = TriangulateRectified(rig_, uv, q.disparity_cur_px, options_.disparity_sigma_px,
+                                               options_.min_disparity_px);
+          if (!tp || cur_points[q.index_left_cur]) continue;
+          cur_points[q.index_left_cur] = tp->p_C0;
+          cur_right[q.index_left_cur] = uv - Eigen::Vector2d(q.disparity_cur_px, 0.0);
+          ++cur_num_points;
+        }
+        have_cur_points = true;
+        step.timings.matching_ms += MsSince(t0);
+      }
       compute_cur_points();
       // Keep the old keyframe if the new one could not be tracked from.
       if (cur_num_points >= options_.egomotion.min_inliers) make_keyframe();

@@ -39,6 +39,14 @@ struct VoBenchResult {
   double features_ms_median = 0.0, matching_ms_median = 0.0;
   double egomotion_ms_median = 0.0, filter_ms_median = 0.0;
   double inliers_median = 0.0;
+  // Per-stage 95th percentiles, and the stage medians over the slowest 5 % of
+  // frames (those at or above vo_ms_p95): which stage makes the tail.
+  double features_ms_p95 = 0.0, matching_ms_p95 = 0.0, egomotion_ms_p95 = 0.0;
+  double tail_features_ms = 0.0, tail_matching_ms = 0.0, tail_egomotion_ms = 0.0;
+  // Thread CPU time of each Update (CLOCK_THREAD_CPUTIME_ID): on a shared,
+  // loaded machine the wall-clock figures include time the thread waited for a
+  // core; the CPU figures do not.
+  double vo_cpu_ms_median = 0.0, vo_cpu_ms_p95 = 0.0;
   int vo_failures = 0;
   std::string renderer;
 };
