@@ -11,6 +11,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "asv/core/io.h"
 #include "asv/core/pose.h"
@@ -39,6 +40,14 @@ constexpr double kCameraHz = 15.0;
 // The vehicle's circumscribed radius (0.50 x 0.50 x 0.20 m box): clearance is
 // measured from the body centre to the nearest surface minus this.
 constexpr double kVehicleRadiusM = 0.367;
+// The oracle reveals in batches of this much travel, each batch out to the
+// horizon plus this distance, so every cube within the horizon is revealed by
+// the time the vehicle is within the horizon of it (sim/oracle_perception.h).
+// Every map update costs a distance-field wavefront: plant-HH seed 1 takes
+// 518 s of wall clock with an update per camera frame, 57 s with 1 m batches
+// and 28 s with 3 m batches (6 m: 34 s, the larger shell adds cubes). 3 m is
+// 6 s at the plants' 0.5 m/s, small against their 15 m and 25 m horizons.
+constexpr double kOracleUpdateStepM = 3.0;
 
 // The vehicle as the executive sees it: the simulated vehicle in the frame of
 // the pose estimate. The correction T_est_true (estimate times inverse truth,
@@ -154,6 +163,11 @@ Status ClosedLoopOptions::Validate() const {
     return Status::InvalidInput("--pose vo needs --perception vision (VO runs on the rendered images)");
   }
   if (out_dir.empty()) return Status::InvalidInput("no output folder");
+  for (size_t i = 0; i < capture_times_s.size(); ++i) {
+    if (!(capture_times_s[i] >= 0) || (i > 0 && capture_times_s[i] < capture_times_s[i - 1])) {
+      return Status::InvalidInput("capture times must be >= 0 and ascending");
+    }
+  }
   return scenario.Validate();
 }
 
@@ -212,12 +226,13 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   sim::OraclePerceptionOptions oopt;
   oopt.resolution_m = gopt.resolution_m;
   oopt.visibility_horizon_m = sc.perception.visibility_horizon_m;
+  oopt.update_step_m = kOracleUpdateStepM;
   std::optional<sim::OraclePerception> oracle;
   if (o.perception == "oracle") oracle.emplace(sc, oopt);
   std::unique_ptr<render::StereoRenderer> renderer;
   std::unique_ptr<vision::PoseSource> pose_source;
   const StereoRig rig = StereoRig::Default();
-  if (o.perception == "vision") {
+  if (o.perception == "vision" || !o.capture_times_s.empty()) {
     render::RenderOptions ropt;
     ropt.seed = DeriveSeed(o.seed, "render");
     auto r = render::StereoRenderer::Create(sc, ropt);
@@ -279,6 +294,8 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   int collisions_seen = 0;
   int popup_collisions = 0;
   std::vector<bool> popup_touching(sc.objects.size(), false);
+  std::vector<CapturedFrame> captured;
+  size_t next_capture = 0;
 
   auto print = [&](const std::string& s) {
     if (o.print) std::printf("%s\n", s.c_str());
@@ -297,7 +314,8 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
       in.t_ns = t;
       in.T_W_B_true = truth.T_W_B;
       std::optional<Result<vision::PoseEstimate>> est;
-      if (renderer) {
+      const bool capture = next_capture < o.capture_times_s.size() && NsToSeconds(t) >= o.capture_times_s[next_capture] - 1e-9;
+      if (o.perception == "vision") {
         // Two cores: vision works on the previous frame on a second thread
         // while this thread renders the current one; the estimate (and its
         // points) therefore arrive one camera period late, always the same
@@ -309,6 +327,7 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
         auto img = renderer->Render(truth.T_W_B, false, static_cast<std::uint64_t>(frame));
         if (prev_frame) est = vo.get();
         if (!img.ok()) return img.status();
+        if (capture) captured.push_back(CapturedFrame{NsToSeconds(t), img->left.clone()});
         in.left = img->left;
         in.right = img->right;
         if (prev_frame) {
@@ -317,6 +336,11 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
         if (est && est->ok()) est_vehicle.SetEstimate((*est)->T_W_B, *prev_frame->T_W_B_true);
         prev_frame = in;
       } else {
+        if (capture) {
+          auto img = renderer->Render(truth.T_W_B, false, static_cast<std::uint64_t>(frame));
+          if (!img.ok()) return img.status();
+          captured.push_back(CapturedFrame{NsToSeconds(t), img->left});
+        }
         est = pose_source->Update(in);
         traj_gt.Add(NsToSeconds(t), truth.T_W_B);
         if (est->ok()) est_vehicle.SetEstimate((*est)->T_W_B, truth.T_W_B);
@@ -333,6 +357,9 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
         if (!new_cubes.empty()) grid.SetStates(new_cubes, mapping::CellState::kObstacle);
       }
       ps.OnMapUpdated(t);
+      while (capture && next_capture < o.capture_times_s.size() && NsToSeconds(t) >= o.capture_times_s[next_capture] - 1e-9) {
+        ++next_capture;
+      }
       ++frame;
       next_frame = static_cast<SimTimeNs>(std::llround(static_cast<double>(frame) * 1e9 / kCameraHz));
     }
@@ -474,6 +501,16 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   }
   rec.n_events = log.events().size();
   ASV_RETURN_IF_ERROR(WriteRunOutputs(staged->path(), sc, rec, log, traj_gt, traj_est, grid));
+  if (!captured.empty()) {
+    const std::filesystem::path dir = staged->path() / "frames";
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) return Status::IoError("cannot create " + dir.string() + ": " + ec.message());
+    for (const CapturedFrame& f : captured) {
+      const auto file = dir / fmt::format("left_{:06d}.png", std::llround(f.t_s * 1000.0));
+      if (!cv::imwrite(file.string(), f.left)) return Status::IoError("cannot write " + file.string());
+    }
+  }
   ASV_RETURN_IF_ERROR(staged->Commit());
   if (o.print) PrintSummary(rec, o.out_dir);
   ClosedLoopResult res;
@@ -482,6 +519,7 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   res.te_s = rec.te_s;
   res.realtime_factor = rec.te_s / std::max(1e-9, wall_s);
   res.out_dir = o.out_dir;
+  res.frames = std::move(captured);
   return res;
 }
 

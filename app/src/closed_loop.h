@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core/mat.hpp>
+
 #include "asv/core/scenario.h"
 #include "asv/core/status.h"
 #include "asv/executive/command_script.h"
@@ -31,7 +33,18 @@ struct ClosedLoopOptions {
   std::filesystem::path out_dir;
   double max_sim_time_s = 0.0;  // <= 0: from the mission (distance / min speed, bounded)
   bool print = true;            // a line per macro-action, the summary table
+  // Camera frames to keep (simulated seconds, ascending): at the first camera
+  // tick at or after each time, the left image at the true body pose is kept in
+  // the result and written to DIR/frames/left_<ms>.png (ms: the tick's time).
+  // With the oracle a renderer is created for them (default RenderOptions, the
+  // run's render seed, no noise), so the images match a vision run's.
+  std::vector<double> capture_times_s;
   Status Validate() const;
+};
+
+struct CapturedFrame {
+  double t_s = 0.0;  // simulated time of the camera tick
+  cv::Mat left;      // CV_8UC1, the rig's left camera
 };
 
 struct ClosedLoopResult {
@@ -40,6 +53,7 @@ struct ClosedLoopResult {
   double te_s = 0.0;
   double realtime_factor = 0.0;
   std::filesystem::path out_dir;
+  std::vector<CapturedFrame> frames;  // one per capture time reached
 };
 
 // Runs the mission. Bad options are InvalidInput (exit 2, nothing written); a

@@ -3,6 +3,7 @@
 // (issue 7). Without SCENARIO: indoor-test1 with its Inspect goal (`make demo`).
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "asv/core/scenario_catalog.h"
 #include "asv/executive/command_script.h"
@@ -22,6 +23,7 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     std::string pose = "mocap";
     double max_time_s = 0.0;
     bool quiet = false;
+    std::vector<double> capture_s;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = root.add_subcommand("run", "Closed-loop mission in a scenario (default: indoor-test1, Inspect)");
@@ -34,6 +36,10 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--pose", args->pose, "vo or mocap");
   sub->add_option("--max-time", args->max_time_s, "simulated time limit, s (default from the mission)");
   sub->add_flag("--quiet", args->quiet, "no per-action lines or summary");
+  sub->add_option("--capture-at", args->capture_s,
+                  "simulated times (s, ascending, comma-separated): write the left camera frame of the first camera "
+                  "tick at or after each to DIR/frames/left_<ms>.png")
+      ->delimiter(',');
   table.Add(sub, [args] {
     auto sc = ResolveScenario(args->scenario);
     if (!sc.ok()) return ReportStatus("run", sc.status());
@@ -45,6 +51,7 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     o.interactive = args->interactive;
     o.max_sim_time_s = args->max_time_s;
     o.print = !args->quiet;
+    o.capture_times_s = args->capture_s;
     if (!args->commands.empty()) {
       auto cmds = executive::LoadCommandScript(args->commands);
       if (!cmds.ok()) return ReportStatus("run", cmds.status());

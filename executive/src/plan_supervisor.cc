@@ -9,6 +9,8 @@
 #include "asv/core/check.h"
 #include "asv/core/pose.h"
 #include "asv/core/random.h"
+#include "asv/executive/control_manager.h"
+#include "asv/executive/primitive_supervisor.h"
 #include "asv/mapping/voxel_grid.h"
 #include "asv/planning/cost.h"
 #include "asv/planning/quintic_trajectory.h"
@@ -24,12 +26,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Half the vehicle's 0.50 m depth: body centre to hull front.
+constexpr double kHalfDepthM = 0.25;
+
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 // One micro-action (paper: "endowed with detailed information about the
 // geometrical paths").
 struct Micro {
-  enum Kind { kTrajectory, kHold, kPlanTo };
+  // kPrimitive: run by the primitive supervisor (control manager guards,
+  // contact completion checks): approach, dock, slide and undock of a physical
+  // inspection (paper section 1.4).
+  enum Kind { kTrajectory, kHold, kPlanTo, kPrimitive };
   Kind kind = kHold;
   std::string name;
   ControlMode mode = ControlMode::kHover;
@@ -52,6 +60,8 @@ struct Micro {
   // kHold at the vehicle's position when it starts (after a brake) instead of
   // at the last reference.
   bool at_vehicle = false;
+  // kPrimitive
+  MicroAction primitive;
 };
 
 }  // namespace
@@ -75,7 +85,15 @@ planning::RepTimeEstimator FixedRepTime(double s) {
 
 struct PlanSupervisor::Impl {
   Impl(const mapping::VoxelGrid* g, const Aabb& b, VehicleInterface* v, EventLog* l, const PlanSupervisorOptions& o)
-      : grid(g), bounds(b), vehicle(v), log(l), opt(o), map(g, b), rep_estimator(FixedRepTime(o.replan_time_s)) {
+      : grid(g),
+        bounds(b),
+        vehicle(v),
+        log(l),
+        opt(o),
+        map(g, b),
+        rep_estimator(FixedRepTime(o.replan_time_s)),
+        cm({}, v->State().mode),
+        prim(v, &cm, PrimitiveOptions(o)) {
     planning::ValidityOptions vo;
     vo.vehicle_radius_m = o.vehicle_radius_m;
     vo.min_distance_free_flight_m = o.min_distance_m;
@@ -100,7 +118,20 @@ struct PlanSupervisor::Impl {
   std::unique_ptr<planning::RrtSolver> solver;
   planning::ReactionOptions reaction;
   planning::RepTimeEstimator rep_estimator;
+  // The low-level layer of contact work: the control manager's automaton and
+  // the primitive supervisor over the same vehicle. Other micro-actions switch
+  // the vehicle's mode directly; the manager is re-synchronised with the
+  // vehicle before each primitive starts.
+  ControlManager cm;
+  PrimitiveSupervisor prim;
   SupervisorStats stats;
+
+  static PrimitiveSupervisorOptions PrimitiveOptions(const PlanSupervisorOptions& o) {
+    PrimitiveSupervisorOptions po;
+    po.trajectory.max_acc_mps2 = o.max_acc_mps2;
+    po.trajectory.max_yaw_rate = o.max_yaw_rate;
+    return po;
+  }
 
   std::optional<MacroAction> action;
   std::deque<Micro> micros;
@@ -137,6 +168,17 @@ struct PlanSupervisor::Impl {
 
   // Refine_RRT from the current pose to `goal`; the planner's budget is the
   // options' (doubled for cautious flights and on the second attempt).
+  // A mode switch made by the primitive supervisor, logged like SwitchMode's.
+  void LogModeChange(SimTimeNs t, ControlMode before) {
+    const ControlMode now = State().mode;
+    if (now == before) return;
+    log->Emit(t, "mode_switch")
+        .Add("from", std::string(ControlModeName(before)))
+        .Add("to", std::string(ControlModeName(now)))
+        .Add("ok", true)
+        .Add("message", std::string("primitive supervisor"));
+  }
+
   Result<Path> PlanPath(SimTimeNs t, const Waypoint& from, const Waypoint& goal, bool cautious, int attempt,
                         double* wall_s) {
     map.Refresh();
@@ -202,6 +244,14 @@ struct PlanSupervisor::Impl {
     m.yaws = {yaw};
     m.speed_mps = speed;
     m.contact_force_N = force;
+    return m;
+  }
+
+  static Micro Primitive(const std::string& name, const MicroAction& a) {
+    Micro m;
+    m.kind = Micro::kPrimitive;
+    m.name = name;
+    m.primitive = a;
     return m;
   }
 
@@ -287,9 +337,18 @@ struct PlanSupervisor::Impl {
           p0 = ScanPoints(a.args).front();
         }
         const double yaw = std::atan2(-n.y(), -n.x());
+        if (a.goal == GoalKind::kPhysicalInspect) {
+          // The hull front (half the 0.50 m depth ahead of the centre) at the
+          // standoff, in the approach mode the docking guard starts from.
+          p0 += n * kHalfDepthM;
+        }
         // Free flight to a point 0.5 m farther out, then the straight approach.
         Waypoint pre{p0 + n * 0.5, yaw};
         micros.push_back(PlanTo(pre, cautious));
+        if (a.goal == GoalKind::kPhysicalInspect) {
+          micros.push_back(Primitive("approach", MicroAction::GoToApproach(p0, yaw)));
+          break;
+        }
         micros.push_back(Straight("approach", ControlMode::kApproach, p0, yaw, v_slow));
         micros.push_back(Hold("hover_at_standoff", ControlMode::kHover, 1.0));
         break;
@@ -307,24 +366,28 @@ struct PlanSupervisor::Impl {
         micros.push_back(Hold("hover_at_standoff", ControlMode::kHover, 1.0));
         break;
       }
+      // Contact work through the primitive supervisor: docking at the line's
+      // start until the normal force has settled in its band, sliding to the
+      // line's end in contact, undocking back to the standoff (hull front to
+      // surface), each with the control manager's guards.
       case MacroKind::kDock: {
         const Eigen::Vector3d n = LineNormal(a.args, here.p);
-        // Body centre half the vehicle depth (0.25 m) off the surface: contact.
-        const Eigen::Vector3d p = a.args.line_start + n * 0.25;
-        micros.push_back(Straight("dock", ControlMode::kDocked, p, here.yaw_rad, v_slow, opt.contact_force_N));
-        micros.push_back(Hold("docked", ControlMode::kDocked, 1.0, opt.contact_force_N));
+        MicroAction d = MicroAction::Dock(a.args.line_start, n, opt.contact_force_N);
+        d.speed_mps = v_slow;
+        micros.push_back(Primitive("dock", d));
         break;
       }
       case MacroKind::kSlide: {
         const Eigen::Vector3d n = LineNormal(a.args, here.p);
-        micros.push_back(Straight("slide", ControlMode::kSlide, a.args.line_end + n * 0.25, here.yaw_rad, v_slow,
-                                  opt.contact_force_N));
+        micros.push_back(Primitive("slide", MicroAction::Slide(a.args.line_start, n, a.args.line_end,
+                                                               opt.speed_max_mps, opt.contact_force_N)));
         break;
       }
       case MacroKind::kUndock: {
         const Eigen::Vector3d n = LineNormal(a.args, here.p);
-        micros.push_back(Straight("undock", ControlMode::kUndock, here.p + n * (a.args.standoff_m - 0.25),
-                                  here.yaw_rad, v_slow));
+        MicroAction u = MicroAction::Undock(a.args.line_start, n, a.args.standoff_m);
+        u.speed_mps = v_slow;
+        micros.push_back(Primitive("undock", u));
         micros.push_back(Hold("hover", ControlMode::kHover, 1.0));
         break;
       }
@@ -394,6 +457,22 @@ struct PlanSupervisor::Impl {
       micros.pop_front();
       micros.push_front(follow);
       return StartMicro(t);
+    }
+    if (m.kind == Micro::kPrimitive) {
+      const ControlMode before = State().mode;
+      cm.Reset(before);
+      const Status ps = prim.Start(m.primitive, t);
+      LogModeChange(t, before);
+      if (!ps.ok()) {
+        Finish(t, false, fmt::format("{}: {}", m.name, ps.message()));
+        return false;
+      }
+      log->Emit(t, "micro_start").Add("micro", m.name).Add("mode", std::string(ControlModeName(cm.mode())));
+      micro_started = true;
+      micro_t0 = t;
+      traj.reset();
+      traj_path.clear();
+      return true;
     }
     Status st = SwitchMode(t, m.mode);
     if (!st.ok()) {
@@ -618,6 +697,30 @@ struct PlanSupervisor::Impl {
       }
       Micro& m = micros.front();
       const double te = NsToSeconds(t - micro_t0);
+      if (m.kind == Micro::kPrimitive) {
+        const ControlMode before = State().mode;
+        const PrimitiveStatus ps = prim.Step(t);
+        LogModeChange(t, before);
+        last_ref = prim.last_reference();
+        have_ref = true;
+        if (ps.state == PrimitiveState::kRunning) return std::nullopt;
+        const bool ok = ps.state == PrimitiveState::kSucceeded;
+        log->Emit(t, "micro_end").Add("micro", m.name).Add("ok", ok).Add("message", ps.reason);
+        if (!ok) {
+          Finish(t, false, ps.reason);
+          auto res = pending_result;
+          pending_result.reset();
+          return res;
+        }
+        // Hold where the primitive ended, at rest (its last reference).
+        last_ref.v_W.setZero();
+        last_ref.a_W.setZero();
+        last_ref.yaw_rate = 0.0;
+        hold_pose = Waypoint{last_ref.p_W, last_ref.yaw_rad};
+        micros.pop_front();
+        micro_started = false;
+        continue;
+      }
       if (m.kind == Micro::kHold) {
         SendHold(t, m.contact_force_N);
         if (te + 1e-9 >= m.hold_s) {

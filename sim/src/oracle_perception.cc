@@ -81,6 +81,7 @@ void SampleSurface(const Shape& s, double step, const std::function<void(const E
 Status OraclePerceptionOptions::Validate() const {
   if (!(resolution_m > 0)) return Status::InvalidInput("oracle resolution_m must be positive");
   if (!(bounds_margin_m >= 0)) return Status::InvalidInput("oracle bounds_margin_m must be >= 0");
+  if (!(update_step_m >= 0)) return Status::InvalidInput("oracle update_step_m must be >= 0");
   return Status::Ok();
 }
 
@@ -108,7 +109,9 @@ OraclePerception::OraclePerception(const Scenario& scenario, const OraclePercept
 
 std::vector<Eigen::Vector3d> OraclePerception::Update(const Eigen::Vector3d& p_W) {
   std::vector<Eigen::Vector3d> out;
-  const double h = options_.visibility_horizon_m;
+  if (!first_ && options_.update_step_m > 0 && (p_W - last_reveal_W_).norm() < options_.update_step_m) return out;
+  last_reveal_W_ = p_W;
+  const double h = options_.visibility_horizon_m > 0 ? options_.visibility_horizon_m + options_.update_step_m : 0.0;
   auto take = [&](Cube& c) {
     if (c.revealed || !object_visible_[c.object]) return;
     c.revealed = true;

@@ -57,6 +57,39 @@ TEST(OraclePerception, RevealsOnlySurfaceCubesWithinTheHorizon) {
   EXPECT_TRUE(oracle.Update(p).empty());
 }
 
+// Batched updates (update_step_m) along a straight flight: at every position,
+// every cube that per-frame updates would have revealed by then is already
+// revealed (the batch reaches the horizon plus the step), and only about one
+// update in (step / distance per frame) reveals anything.
+TEST(OraclePerception, BatchedUpdatesRevealASupersetOfThePerFrameHorizon) {
+  const Scenario sc = TwoBoxes();
+  OraclePerceptionOptions every;
+  every.visibility_horizon_m = 8.0;
+  OraclePerceptionOptions batched = every;
+  batched.update_step_m = 2.0;
+  OraclePerception a(sc, every), b(sc, batched);
+  auto key = [](const Eigen::Vector3d& c) {
+    return std::make_tuple(std::lround(c.x() * 100), std::lround(c.y() * 100), std::lround(c.z() * 100));
+  };
+  std::set<std::tuple<long, long, long>> seen_a, seen_b;
+  int revealing_b = 0, frames = 0;
+  for (double s = 0.0; s <= 30.0; s += 0.05, ++frames) {  // 0.05 m per frame, (2, 2, 3) to (23.2, 23.2, 3)
+    const Eigen::Vector3d p = Eigen::Vector3d(2, 2, 3) + s * Eigen::Vector3d(1, 1, 0).normalized();
+    for (const auto& c : a.Update(p)) seen_a.insert(key(c));
+    const auto nb = b.Update(p);
+    revealing_b += !nb.empty();
+    for (const auto& c : nb) {
+      EXPECT_LE((c - p).norm(), 8.0 + 2.0 + 1e-9);
+      seen_b.insert(key(c));
+    }
+    for (const auto& k : seen_a) ASSERT_TRUE(seen_b.count(k)) << "at s = " << s;
+  }
+  EXPECT_GT(seen_a.size(), 1000u);
+  // One reveal per 2 m of the 30 m flight (and the first), not one per frame.
+  EXPECT_LE(revealing_b, 30 / 2 + 1);
+  EXPECT_GT(frames, 500);
+}
+
 TEST(OraclePerception, EverySurfacePointIsCoveredOnceFullyRevealed) {
   const Scenario sc = TwoBoxes();
   OraclePerception oracle(sc, OraclePerceptionOptions{});

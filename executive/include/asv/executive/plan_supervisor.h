@@ -73,7 +73,9 @@ struct PlanSupervisorOptions {
   double hover_s = 2.0;
   double observe_s = 3.0;
   double take_off_height_m = 1.0;
-  double contact_force_N = 2.0;
+  // Normal push while docked and sliding (the primitive supervisor's default:
+  // docking succeeds once the force stays within 2 N of it for 1 s).
+  double contact_force_N = 5.0;
   std::uint64_t seed = 1;
   Status Validate() const;
 };

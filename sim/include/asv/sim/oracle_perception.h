@@ -27,6 +27,12 @@ struct OraclePerceptionOptions {
   // <= 0: everything is revealed at the first update. Defaults to the scenario's.
   double visibility_horizon_m = 0.0;
   double bounds_margin_m = 0.5;
+  // Reveal in batches: an update that finds the vehicle less than this far from
+  // the last revealing update returns nothing; a revealing update reveals within
+  // the horizon plus this distance, so every cube within the horizon of the
+  // vehicle is always revealed (a superset by at most this margin). Fewer, larger
+  // map updates: each SetStates costs a distance-field wavefront. 0: every update.
+  double update_step_m = 0.0;
   Status Validate() const;
 };
 
@@ -57,6 +63,7 @@ class OraclePerception {
   OraclePerceptionOptions options_;
   std::size_t revealed_count_ = 0;
   bool first_ = true;
+  Eigen::Vector3d last_reveal_W_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace asv::sim
