@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
 
 #include "asv/vision/triangulation.h"
 #include "lk_refinement.h"
@@ -49,6 +52,9 @@ Status OdometryOptions::Validate() const {
   if (!(min_disparity_px > 0)) return Status::InvalidInput("odometry: min_disparity_px must be > 0");
   if (keyframe_min_inliers < 0 || keyframe_max_frames < 1) {
     return Status::InvalidInput("odometry: keyframe_min_inliers >= 0 and keyframe_max_frames >= 1");
+  }
+  if (predicted_radius_growth_px < 0 || !(gate_m_per_frame > 0) || !(gate_deg_per_frame > 0)) {
+    return Status::InvalidInput("odometry: predicted_radius_growth_px >= 0 and gates > 0 required");
   }
   if (predicted_radius_px < 1) return Status::InvalidInput("odometry: predicted_radius_px must be >= 1");
   if (reloc_min_inliers < 3) return Status::InvalidInput("odometry: reloc_min_inliers must be >= 3");
@@ -167,6 +173,23 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
   std::vector<QuadMatch> quads;
   std::vector<MotionCorrespondence> corr;
   std::vector<int> corr_quad;
+  // Rejects an estimate too far from the constant-velocity prediction (see
+  // OdometryOptions::gate_m_per_frame); no gate before a velocity is known.
+  const double n_pred = static_cast<double>(std::min(frames_since_usable_, 30) + 1);
+  auto Gate = [&](EgomotionSummary* e) {
+    if (!e->IsUsable() || !have_velocity_) return;
+    const Transform d = prior.inverse() * e->T_C_Cref;
+    const double dm = d.translation().norm(), ddeg = RadToDeg(RotationAngle(d));
+    // Plus three standard deviations of the estimate itself (far points give
+    // centimetre-level translation noise on the plant).
+    const double sigma_m = std::sqrt(std::max(0.0, e->covariance.bottomRightCorner<3, 3>().trace()));
+    const double sigma_deg = RadToDeg(std::sqrt(std::max(0.0, e->covariance.topLeftCorner<3, 3>().trace())));
+    if (dm > n_pred * options_.gate_m_per_frame + 3.0 * sigma_m ||
+        ddeg > n_pred * options_.gate_deg_per_frame + 3.0 * sigma_deg) {
+      e->termination = EgomotionTermination::kTooFewInliers;
+      e->message = fmt::format("{:.3f} m / {:.2f} deg from the constant-velocity prediction", dm, ddeg);
+    }
+  };
   auto track = [&](const FlowPrediction* pred) {
     auto t0 = Clock::now();
     quads = MatchCircular(keyframe_->features, cur, options_.circular, pred);
@@ -188,13 +211,15 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     step.timings.matching_ms += MsSince(t0);
     t0 = Clock::now();
     step.egomotion = EstimateEgomotion(corr, rig_, options_.egomotion, &prior);
+    Gate(&step.egomotion);
     step.timings.egomotion_ms += MsSince(t0);
   };
   bool tracked_with_prediction = false;
   if (options_.predict_flow) {
     const auto t0 = Clock::now();
     FlowPrediction pred;
-    pred.radius_px = options_.predicted_radius_px;
+    pred.radius_px = options_.predicted_radius_px +
+                     options_.predicted_radius_growth_px * std::min(frames_since_usable_, 30);
     const std::size_t n = keyframe_->features.left.features.size();
     pred.flow_left_px.assign(n, Eigen::Vector2d::Zero());
     pred.flow_right_px.assign(n, Eigen::Vector2d::Zero());
@@ -294,6 +319,7 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     ro.min_inliers = options_.reloc_min_inliers;
     EgomotionSummary rs = EstimateEgomotion(rc, rig_, ro, nullptr);
     step.timings.egomotion_ms += MsSince(t0);
+    Gate(&rs);
     if (rs.IsUsable()) {
       step.mode = OdometryMode::kRelocalised;
       for (int k : rs.inliers) step.inlier_points_C.push_back(*cur_points[rc_cur[k]]);
@@ -312,6 +338,7 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     // relocalisation, which has no trusted previous frame) the last one is kept.
     if (step.mode == OdometryMode::kTracked && frames_since_usable_ == 0 && last_T_C_Ckf_) {
       delta_T_Ccur_Cprev_ = step.egomotion.T_C_Cref * last_T_C_Ckf_->inverse();
+      have_velocity_ = true;
     }
     frames_since_usable_ = 0;
     last_T_C_Ckf_ = step.egomotion.T_C_Cref;
@@ -342,9 +369,31 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
       // Keep the old keyframe if the new one could not be tracked from.
       if (cur_num_points >= options_.egomotion.min_inliers) make_keyframe();
     }
-  } else {
-    ++frames_since_usable_;
   }
+  bool reinitialised = false;
+  if (step.mode == OdometryMode::kLost) {
+    ++frames_since_usable_;
+    // A textured frame that neither tracking nor relocalisation relates to the
+    // keyframe (the keyframe is out of view after a gap, or only a repeated
+    // texture matched): it starts a new keyframe; its pose is the caller's
+    // prediction (degraded), and the constant-velocity model is kept.
+    compute_cur_points();
+    if (cur_num_points >= options_.egomotion.min_inliers) {
+      for (const auto& p : cur_points) {
+        if (p) step.inlier_points_C.push_back(*p);
+      }
+      make_keyframe();
+      step.mode = OdometryMode::kInitialised;
+      // The prediction for the next frame continues from this one. A second
+      // re-initialisation in a row means the velocity itself is wrong (it
+      // would reject every correct estimate): it stops gating until measured
+      // again.
+      frames_since_usable_ = 0;
+      if (reinitialised_last_frame_) have_velocity_ = false;
+      reinitialised = true;
+    }
+  }
+  reinitialised_last_frame_ = reinitialised;
   step.timings.total_ms = MsSince(t_start);
   return step;
 }

@@ -62,6 +62,19 @@ struct OdometryOptions {
   // than keyframe_min_inliers inliers), the wide window of `circular` is tried.
   bool predict_flow = true;
   int predicted_radius_px = 24;
+  // After lost frames the prediction is extrapolated over the gap and its
+  // window grows by this per lost frame (pixels): 84 px after a 1 s gap at
+  // 15 Hz, still below the 100 px period of the brick texture.
+  int predicted_radius_growth_px = 4;
+  // When the frame-to-frame velocity is known, a motion estimate (tracked or
+  // relocalised) further than n times these from the constant-velocity
+  // prediction over the n frames since the last usable one is rejected: a
+  // repeated texture (the brick walls) can give a consistent wrong solution,
+  // and followed by the prediction it would lock in. The vehicles fly at most
+  // 0.5 m/s and 30 deg/s: at 15 Hz a velocity change of that size moves the
+  // camera 0.033 m and 2 deg per frame from the prediction.
+  double gate_m_per_frame = 0.05;
+  double gate_deg_per_frame = 3.0;
   // Lucas-Kanade refinement of the circular matches on image intensity
   // (src/lk_refinement.h) before the egomotion; window and tolerances there.
   bool refine_lk = true;
@@ -70,7 +83,8 @@ struct OdometryOptions {
 };
 
 enum class OdometryMode {
-  kInitialised,   // first usable frame: it became the keyframe, no motion
+  kInitialised,   // first usable frame, or a textured frame that could not be
+                  // related to the keyframe: it became the keyframe, no motion
   kTracked,       // circular matching against the keyframe
   kRelocalised,   // descriptor matching against the keyframe after tracking failed
   kLost,          // neither worked (blank, textureless or unrelated frame)
@@ -128,6 +142,8 @@ class StereoOdometry {
   // model of the prediction) and the frames since the last usable one.
   Transform delta_T_Ccur_Cprev_ = Transform::Identity();
   int frames_since_usable_ = 0;
+  bool have_velocity_ = false;  // delta_T_Ccur_Cprev_ was measured
+  bool reinitialised_last_frame_ = false;
 };
 
 }  // namespace asv::vision
