@@ -95,7 +95,7 @@ TEST(ClosedLoopRun, SameSeedGivesIdenticalTrajectoriesAndReport) {
   EXPECT_EQ(*ReadFile(a / "trajectory_gt.tum"), *ReadFile(b / "trajectory_gt.tum"));
   EXPECT_EQ(*ReadFile(a / "trajectory_est.tum"), *ReadFile(b / "trajectory_est.tum"));
   nlohmann::json ra = ReadJson(a / "report.json"), rb = ReadJson(b / "report.json");
-  for (const char* wall : {"wall_s", "realtime_factor", "tp_s", "tr_s", "tm_s", "tpp_s"}) {
+  for (const char* wall : {"wall_s", "realtime_factor", "tp_s", "tr_s", "tm_s", "tpp_s", "stage_wall_s"}) {
     ra.erase(wall);
     rb.erase(wall);
   }

@@ -84,6 +84,18 @@ class EstimatedVehicle final : public VehicleInterface {
   double dyaw_ = 0.0;
 };
 
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+// Wall-clock seconds per stage of the loop (report.json stage_wall_s), for
+// profiling: render (main thread), vision_wait (main thread waiting for the
+// worker after rendering), vision_worker (VO and map insertion on the second
+// thread), oracle_map (oracle reveal and SetStates, distance field included),
+// monitor (path monitor and reactions after a map update), executive (user
+// module, task planner, plan supervisor tick incl. planning), sim (dynamics).
+struct StageSeconds {
+  double render = 0, wait = 0, worker = 0, map = 0, monitor = 0, executive = 0, sim = 0;
+};
+
 executive::Goal MissionGoal(const Scenario& sc) {
   executive::Goal g;
   g.origin = "mission";
@@ -294,6 +306,9 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   int collisions_seen = 0;
   int popup_collisions = 0;
   std::vector<bool> popup_touching(sc.objects.size(), false);
+  std::string last_pose_mode;
+  StageSeconds stage;
+  double worker_s = 0.0;  // written by the vision worker, read after get()
   std::vector<CapturedFrame> captured;
   size_t next_capture = 0;
 
@@ -317,15 +332,32 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
       const bool capture = next_capture < o.capture_times_s.size() && NsToSeconds(t) >= o.capture_times_s[next_capture] - 1e-9;
       if (o.perception == "vision") {
         // Two cores: vision works on the previous frame on a second thread
-        // while this thread renders the current one; the estimate (and its
-        // points) therefore arrive one camera period late, always the same
-        // way, so the run stays deterministic.
+        // (VO, then the map insertion of its points) while this thread
+        // renders the current one; the estimate (and its points) therefore
+        // arrive one camera period late, always the same way, so the run stays
+        // deterministic. Nothing else touches the grid or the pose source
+        // until get() returns.
         std::future<Result<vision::PoseEstimate>> vo;
         if (prev_frame) {
-          vo = std::async(std::launch::async, [&] { return pose_source->Update(*prev_frame); });
+          vo = std::async(std::launch::async, [&] {
+            const auto w0 = Clock::now();
+            Result<vision::PoseEstimate> r = pose_source->Update(*prev_frame);
+            if (r.ok() && !r->points_W.empty()) {
+              grid.InsertPoints(r->points_W, r->camera_origin_W, r->t_ns, odometer);
+            }
+            worker_s = Seconds(w0, Clock::now());
+            return r;
+          });
         }
+        const auto r0 = Clock::now();
         auto img = renderer->Render(truth.T_W_B, false, static_cast<std::uint64_t>(frame));
-        if (prev_frame) est = vo.get();
+        const auto r1 = Clock::now();
+        stage.render += Seconds(r0, r1);
+        if (prev_frame) {
+          est = vo.get();
+          stage.wait += Seconds(r1, Clock::now());
+          stage.worker += worker_s;
+        }
         if (!img.ok()) return img.status();
         if (capture) captured.push_back(CapturedFrame{NsToSeconds(t), img->left.clone()});
         in.left = img->left;
@@ -349,14 +381,26 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
         if (!est->ok()) return est->status();
         const vision::PoseEstimate& e = **est;
         vo_ms.push_back(e.timings.total_ms);
+        if (e.mode != last_pose_mode) {
+          // Tracking state changes of the pose source (VO lost / relocalised),
+          // at the time of the frame they belong to.
+          log.Emit(e.t_ns, "pose_mode").Add("mode", e.mode).Add("degraded", e.degraded);
+          last_pose_mode = e.mode;
+        }
         traj_est.Add(NsToSeconds(e.t_ns), e.T_W_B);
-        if (!oracle && !e.points_W.empty()) grid.InsertPoints(e.points_W, e.camera_origin_W, e.t_ns, odometer);
+        if (!oracle && !renderer && !e.points_W.empty()) {
+          grid.InsertPoints(e.points_W, e.camera_origin_W, e.t_ns, odometer);
+        }
       }
+      const auto m0 = Clock::now();
       if (oracle) {
         const std::vector<Eigen::Vector3d> new_cubes = oracle->Update(p_true);
         if (!new_cubes.empty()) grid.SetStates(new_cubes, mapping::CellState::kObstacle);
       }
+      const auto m1 = Clock::now();
       ps.OnMapUpdated(t);
+      stage.map += Seconds(m0, m1);
+      stage.monitor += Seconds(m1, Clock::now());
       while (capture && next_capture < o.capture_times_s.size() && NsToSeconds(t) >= o.capture_times_s[next_capture] - 1e-9) {
         ++next_capture;
       }
@@ -385,6 +429,7 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
     }
 
     // User module, then one task-planner cycle.
+    const auto x0 = Clock::now();
     executive::UserEffects fx = us.Poll(t, &tp);
     if (tp.teleop() != (est_vehicle.State().mode == ControlMode::kTeleop)) ps.SetTeleop(t, tp.teleop());
     if (fx.teleop_velocity) ps.SetTeleopVelocity(*fx.teleop_velocity);
@@ -461,7 +506,10 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
       if (!achieved) stop_reason = tp.outcomes().empty() ? "no goal" : tp.outcomes().back().reason;
       break;
     }
+    const auto x1 = Clock::now();
+    stage.executive += Seconds(x0, x1);
     vehicle.StepTo(t + kControlStepNs);
+    stage.sim += Seconds(x1, Clock::now());
     if (o.interactive) {
       const auto due = wall0 + std::chrono::nanoseconds(t + kControlStepNs);
       std::this_thread::sleep_until(due);
@@ -500,6 +548,9 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
     rec.status = "failed: " + (stop_reason.empty() ? std::string("mission not completed") : stop_reason);
   }
   rec.n_events = log.events().size();
+  rec.stage_wall_s = {{"render", stage.render},       {"vision_wait", stage.wait}, {"vision_worker", stage.worker},
+                      {"oracle_map", stage.map},      {"monitor", stage.monitor},  {"executive", stage.executive},
+                      {"sim", stage.sim}};
   ASV_RETURN_IF_ERROR(WriteRunOutputs(staged->path(), sc, rec, log, traj_gt, traj_est, grid));
   if (!captured.empty()) {
     const std::filesystem::path dir = staged->path() / "frames";

@@ -63,6 +63,9 @@ nlohmann::json ReportJson(const RunRecord& r, const datasets::Trajectory& gt, co
   j["plans"] = r.stats.plans;
   j["events"] = r.n_events;
   j["wall_s"] = r.wall_s;
+  nlohmann::json stages = nlohmann::json::object();
+  for (const auto& [name, sec] : r.stage_wall_s) stages[name] = sec;
+  j["stage_wall_s"] = stages;
   j["realtime_factor"] = r.te_s / std::max(1e-9, r.wall_s);
   return j;
 }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -39,6 +40,8 @@ struct RunRecord {
   executive::SupervisorStats stats;
   std::vector<Eigen::Vector3d> executed;  // true positions at the control rate
   std::size_t n_events = 0;
+  // Wall-clock seconds per stage of the loop (closed_loop.cc, StageSeconds).
+  std::vector<std::pair<std::string, double>> stage_wall_s;
 };
 
 // The report as JSON (ARCHITECTURE.md names); the wall-clock fields are
