@@ -345,7 +345,7 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     const bool weak = step.egomotion.num_inliers < options_.keyframe_min_inliers;
     if (weak || step.mode == OdometryMode::kRelocalised ||
         frames_since_keyframe_ >= options_.keyframe_max_frames) {
-      if (step.mode == OdometryMode::kTracked && !have_cur_points) {
+      if (options_.keyframe_points_from_tracks && step.mode == OdometryMode::kTracked && !have_cur_points) {
         // The new keyframe's stereo points come from the inlier tracks (their
         // current disparity at the matched feature), not from a whole-image
         // stereo matching: that would double the cost of a keyframe frame.
