@@ -48,9 +48,8 @@ double FractionOff(const cv::Mat& a, const cv::Mat& b, int levels) {
 }
 
 TEST(ClosedLoopGoldenFrames, DefaultRunCameraFramesMatchTheGoldenImages) {
-  // Hovering at the start (planning and take-off of the first micro-action),
-  // in flight past crate_a, and in flight towards the target (the run lasts
-  // about 38 s).
+  // Early in the first path (near the start, facing crate_a) and twice in
+  // flight across the room (the run lasts about 40 s).
   const std::vector<double> times_s = {2.0, 12.0, 24.0};
   auto sc = ResolveScenario("indoor-test1");
   ASSERT_TRUE(sc.ok()) << sc.status().ToString();
@@ -71,9 +70,8 @@ TEST(ClosedLoopGoldenFrames, DefaultRunCameraFramesMatchTheGoldenImages) {
     EXPECT_LT(r->frames[i].t_s, times_s[i] + 1.0 / 15.0 + 1e-9);
     EXPECT_TRUE(fs::exists(o.out_dir / "frames" / fmt::format("left_{:06d}.png", std::llround(r->frames[i].t_s * 1e3))));
   }
-  // The vehicle moves between the frames (the first looks at crate_a from the
-  // start, the last at the east wall near the target), or the test would not
-  // see the loop: most pixels change by more than the tolerance below.
+  // The vehicle moves between the frames, or the test would not see the loop:
+  // most pixels change by more than the tolerance below.
   EXPECT_GT(FractionOff(r->frames[0].left, r->frames[2].left, 8), 0.5);
 
   const bool update = std::getenv("ASV_UPDATE_GOLDEN") != nullptr;

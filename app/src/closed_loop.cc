@@ -48,6 +48,8 @@ constexpr double kVehicleRadiusM = 0.367;
 // and 28 s with 3 m batches (6 m: 34 s, the larger shell adds cubes). 3 m is
 // 6 s at the plants' 0.5 m/s, small against their 15 m and 25 m horizons.
 constexpr double kOracleUpdateStepM = 3.0;
+// Half the hull height plus the free-flight tracking tolerance, metres.
+constexpr double kHullZMarginM = 0.10 + 0.15;
 
 // The vehicle as the executive sees it: the simulated vehicle in the frame of
 // the pose estimate. The correction T_est_true (estimate times inverse truth,
@@ -268,7 +270,16 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   popt.speed_min_mps = sc.mission.speed_min_mps;
   popt.speed_max_mps = sc.mission.speed_max_mps;
   popt.seed = DeriveSeed(o.seed, "planner");
-  executive::PlanSupervisor ps(&grid, sc.bounds, &est_vehicle, &log, popt);
+  // The planner's space: the scenario's bounds less, at the top and bottom,
+  // half the hull's 0.20 m height plus the free-flight tracking tolerance
+  // (0.15 m), so the hull stays within the bounds' height even where the map
+  // has not seen the floor or the ceiling (vision runs: an escape target at
+  // z = 2.95 m under indoor-test2's unseen 3 m ceiling hit it). Horizontally
+  // the bounds are kept: the paper's indoor target lies 0.20 m inside them.
+  Aabb plan_bounds = sc.bounds;
+  plan_bounds.min.z() = std::min(sc.bounds.min.z() + kHullZMarginM, sc.mission.start.p.z());
+  plan_bounds.max.z() = std::max(sc.bounds.max.z() - kHullZMarginM, sc.mission.start.p.z());
+  executive::PlanSupervisor ps(&grid, plan_bounds, &est_vehicle, &log, popt);
   tp.PostGoal(0, MissionGoal(sc), false);
 
   std::atomic<bool> stop_stdin{false};

@@ -605,7 +605,10 @@ struct PlanSupervisor::Impl {
         // would overshoot towards the obstacle by a fraction of v * T.
         Micro flee = TrajectoryAlong(es->path, es->target, cautious);
         flee.name = "escape";
-        flee.monitored = false;
+        // Watched like any free flight: the escape path runs into space the
+        // map may not have seen yet (vision), and a new obstacle on it is met
+        // with the same brake / escape / replan policy, towards the escape target.
+        flee.monitored = true;
         flee.points.insert(flee.points.begin(), es->path.front().p);
         flee.yaws.insert(flee.yaws.begin(), es->path.front().yaw_rad);
         Micro stop = Hold("brake", ControlMode::kBrake, last_ref.v_W.norm() / 1.5 + 0.5);
