@@ -56,15 +56,18 @@ constexpr int kBrickBits = 3;
 constexpr int kBrickSide = 1 << kBrickBits;          // 8 cubes
 constexpr int kBrickCubes = kBrickSide * kBrickSide * kBrickSide;  // 512
 constexpr int kCubeBytes = 12;
+constexpr int kRestBytes = kCubeBytes - 1;
 constexpr std::int64_t kIndexLimit = std::int64_t{1} << 23;  // cube index range [-2^23, 2^23)
 constexpr std::int32_t kBrickBias = 1 << 20;
 
-// Cube layout (12 bytes, in the brick's cube array):
-//   [0]      meta: bits 0-2 state, bit 3 observed, bit 4 end mark, bit 5 ray mark, bit 6 has camera
-//   [1]      inliers (saturating at 255)
-//   [2..5]   last camera position: 3 x 10-bit signed offsets from the cube centre (biased by 512)
-//   [6..8]   last update time, 10 ms ticks (24 bits, saturating)
-//   [9..11]  odometer at last update, 1 cm ticks (24 bits, saturating)
+// Cube layout (12 bytes in the brick's cube array: the 512 meta bytes first, so
+// that ray casting, which reads and marks only them, walks 512 bytes per brick;
+// then 11 bytes per cube):
+//   meta     bits 0-2 state, bit 3 observed, bit 4 end mark, bit 5 ray mark, bit 6 has camera
+//   rest[0]      inliers (saturating at 255)
+//   rest[1..4]   last camera position: 3 x 10-bit signed offsets from the cube centre (biased by 512)
+//   rest[5..7]   last update time, 10 ms ticks (24 bits, saturating)
+//   rest[8..10]  odometer at last update, 1 cm ticks (24 bits, saturating)
 // Distance site (3 bytes, in the brick's site array, so that bricks of the
 // distance halo need no cube array): offset to the nearest obstacle cube in
 // cubes, int8 x 3; x = -128: none.
@@ -76,7 +79,14 @@ constexpr std::uint8_t kHasCam = 0x40;
 constexpr std::int8_t kNoSite = -128;
 constexpr std::uint32_t kMax24 = (1u << 24) - 1;
 
-inline CellState StateOf(const std::uint8_t* c) { return static_cast<CellState>(c[0] & kStateMask); }
+// A cube in a brick's array: its meta byte and its other 11 bytes.
+struct Cube {
+  std::uint8_t* m;
+  std::uint8_t* r;
+};
+inline Cube CubeIn(std::uint8_t* data, int li) { return {data + li, data + kBrickCubes + li * kRestBytes}; }
+
+inline CellState StateOf(const std::uint8_t* meta) { return static_cast<CellState>(meta[0] & kStateMask); }
 inline void PutState(std::uint8_t* c, CellState s) {
   c[0] = static_cast<std::uint8_t>((c[0] & ~kStateMask) | static_cast<std::uint8_t>(s));
 }
@@ -154,7 +164,8 @@ struct VoxelGrid::Impl {
   // Pending distance-field changes.
   std::vector<Eigen::Vector3i> added, removed;
   // Scratch (reused between calls).
-  std::vector<std::uint8_t*> marked;
+  std::vector<std::uint8_t*> marked;    // meta bytes marked in this call
+  std::vector<std::uint8_t*> end_rest;  // the other bytes of the end cubes (marked[0, n_end))
   std::vector<std::uint32_t> marked_point;
   std::vector<Eigen::Vector3i> marked_index;
   std::vector<Eigen::Vector3i> raise_queue;
@@ -177,11 +188,10 @@ struct VoxelGrid::Impl {
     opt.max_distance_m = std::clamp(o.max_distance_m, res, 127.0 * res);
     max_d_cubes = static_cast<int>(std::floor(opt.max_distance_m * inv_res + 1e-9));
     max_d2 = max_d_cubes * max_d_cubes;
-    buckets.resize(static_cast<std::size_t>(max_d2) + 1);
     keys.assign(64, kEmpty);
     vals.assign(64, 0);
     proto.assign(kBrickCubes * kCubeBytes, 0);
-    for (int i = 0; i < kBrickCubes; ++i) proto[i * kCubeBytes] = static_cast<std::uint8_t>(opt.initial_state);
+    for (int i = 0; i < kBrickCubes; ++i) proto[i] = static_cast<std::uint8_t>(opt.initial_state);  // meta bytes
     constexpr int lim = static_cast<int>(kIndexLimit);
     clip_lo = Eigen::Vector3i::Constant(-lim);
     clip_hi = Eigen::Vector3i::Constant(lim - 1);
@@ -276,13 +286,18 @@ struct VoxelGrid::Impl {
   }
   Eigen::Vector3d Center(const Eigen::Vector3i& ci) const { return (ci.cast<double>().array() + 0.5) * res; }
 
+  // The meta byte of cube ci (nullptr when its brick holds no cube array).
   const std::uint8_t* Find(const Eigen::Vector3i& ci) const {
     const Brick* b = FindBrick(BrickOf(ci));
-    return b && b->data ? b->data.get() + LocalIndex(ci) * kCubeBytes : nullptr;
+    return b && b->data ? b->data.get() + LocalIndex(ci) : nullptr;
   }
-  std::uint8_t* Get(const Eigen::Vector3i& ci) {
-    return GetBrick(BrickOf(ci))->data.get() + LocalIndex(ci) * kCubeBytes;
+  std::optional<Cube> FindCube(const Eigen::Vector3i& ci) const {
+    const Brick* b = FindBrick(BrickOf(ci));
+    if (!b || !b->data) return std::nullopt;
+    return CubeIn(b->data.get(), LocalIndex(ci));
   }
+  Cube GetCube(const Eigen::Vector3i& ci) { return CubeIn(GetBrick(BrickOf(ci))->data.get(), LocalIndex(ci)); }
+  std::uint8_t* Get(const Eigen::Vector3i& ci) { return GetCube(ci).m; }
   std::int8_t* GetSite(const Eigen::Vector3i& ci) { return GetSiteBrick(BrickOf(ci))->site + LocalIndex(ci) * 3; }
   bool InClip(const Eigen::Vector3i& ci) const {
     return (ci.array() >= clip_lo.array()).all() && (ci.array() <= clip_hi.array()).all();
@@ -328,43 +343,43 @@ struct VoxelGrid::Impl {
 
   // The endpoint rule of section 1.3 for one cube hit by `origin`'s points.
   // Returns true when the inlier count was raised.
-  bool UpdateEndpoint(std::uint8_t* c, const Eigen::Vector3i& ci, const Eigen::Vector3d& origin,
-                      std::uint32_t t_ticks, std::uint32_t odo_ticks, std::size_t* became_obstacle) {
-    c[0] |= kObserved;
+  bool UpdateEndpoint(Cube c, const Eigen::Vector3i& ci, const Eigen::Vector3d& origin, std::uint32_t t_ticks,
+                      std::uint32_t odo_ticks, std::size_t* became_obstacle) {
+    *c.m |= kObserved;
     const Eigen::Vector3d center = Center(ci);
-    bool counts = !(c[0] & kHasCam) || opt.hover_guard_m < 0.0;
+    bool counts = !(*c.m & kHasCam) || opt.hover_guard_m < 0.0;
     if (!counts) {
       std::uint32_t cam;
-      std::memcpy(&cam, c + 2, 4);
+      std::memcpy(&cam, c.r + 1, 4);
       counts = (origin - (center + DecodeCam(cam))).norm() > opt.hover_guard_m;
     }
     if (counts) {
-      if (c[1] < 255) ++c[1];
+      if (c.r[0] < 255) ++c.r[0];
       const std::uint32_t cam = EncodeCam(origin - center);
-      std::memcpy(c + 2, &cam, 4);
-      c[0] |= kHasCam;
+      std::memcpy(c.r + 1, &cam, 4);
+      *c.m |= kHasCam;
     }
-    Put24(c + 6, t_ticks);
-    Put24(c + 9, odo_ticks);
-    const CellState s = StateOf(c);
-    if ((s == CellState::kFree || s == CellState::kUnknown || s == CellState::kOccupied) && c[1] > 0) {
-      const CellState ns = c[1] >= opt.obstacle_threshold ? CellState::kObstacle : CellState::kOccupied;
+    Put24(c.r + 5, t_ticks);
+    Put24(c.r + 8, odo_ticks);
+    const CellState s = StateOf(c.m);
+    if ((s == CellState::kFree || s == CellState::kUnknown || s == CellState::kOccupied) && c.r[0] > 0) {
+      const CellState ns = c.r[0] >= opt.obstacle_threshold ? CellState::kObstacle : CellState::kOccupied;
       if (ns == CellState::kObstacle) ++*became_obstacle;
-      ChangeState(c, ci, ns);
+      ChangeState(c.m, ci, ns);
     }
     return counts;
   }
 
   // The clearing rule for a cube crossed by a ray (see VoxelGridOptions::ray_clearing).
-  void ClearCrossed(std::uint8_t* c, const Eigen::Vector3i& ci) {
-    c[0] |= kObserved;
-    switch (StateOf(c)) {
-      case CellState::kUnknown: ChangeState(c, ci, CellState::kFree); break;
+  void ClearCrossed(Cube c, const Eigen::Vector3i& ci) {
+    *c.m |= kObserved;
+    switch (StateOf(c.m)) {
+      case CellState::kUnknown: ChangeState(c.m, ci, CellState::kFree); break;
       case CellState::kOccupied:
-        if (c[1] > 0) --c[1];
-        if (c[1] == 0) {
-          c[0] &= static_cast<std::uint8_t>(~kHasCam);
-          ChangeState(c, ci, CellState::kFree);
+        if (c.r[0] > 0) --c.r[0];
+        if (c.r[0] == 0) {
+          *c.m &= static_cast<std::uint8_t>(~kHasCam);
+          ChangeState(c.m, ci, CellState::kFree);
         }
         break;
       default: break;  // free stays free; obstacle, target and ignored are not cleared by rays
@@ -433,6 +448,7 @@ struct VoxelGrid::Impl {
   // rasterised plant); a FIFO expands the halo's cubes about eight times each.
   void UpdateDistances() {
     if (added.empty() && removed.empty()) return;
+    buckets.resize(static_cast<std::size_t>(max_d2) + 1);  // allocated on the first obstacle change
     raise_queue.clear();
     for (const Eigen::Vector3i& ci : removed) {
       if (StateOf(Get(ci)) == CellState::kObstacle) continue;  // removed and re-added
@@ -563,6 +579,7 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
   const std::uint32_t odo_ticks = Impl::OdoTicks(odometer_m);
   const double range2 = m.opt.max_range_m * m.opt.max_range_m;
   m.marked.clear();
+  m.end_rest.clear();
   m.marked_point.clear();
   m.marked_index.clear();
   // Pass 1: group the points by end cube (the first point of each cube is its ray's end).
@@ -589,17 +606,19 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
       cache = m.GetBrick(bi);
       cache_index = bi;
     }
-    std::uint8_t* c = cache->data.get() + LocalIndex(ci) * kCubeBytes;
+    std::uint8_t* c = cache->data.get() + LocalIndex(ci);  // meta byte
     if (c[0] & kEndMark) continue;
     c[0] |= kEndMark;
     m.marked.push_back(c);
+    m.end_rest.push_back(cache->data.get() + kBrickCubes + LocalIndex(ci) * kRestBytes);
     m.marked_point.push_back(static_cast<std::uint32_t>(i));
     m.marked_index.push_back(ci);
   }
   const std::size_t n_end = m.marked.size();
   // Pass 2: the endpoint rule, once per cube (one origin: the hover guard admits one inlier).
   for (std::size_t k = 0; k < n_end; ++k) {
-    if (m.UpdateEndpoint(m.marked[k], m.marked_index[k], origin_W, t_ticks, odo_ticks, &st.became_obstacle)) {
+    if (m.UpdateEndpoint(Cube{m.marked[k], m.end_rest[k]}, m.marked_index[k], origin_W, t_ticks, odo_ticks,
+                         &st.became_obstacle)) {
       ++st.counted;
     }
   }
@@ -616,13 +635,13 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
           bz = z >> kBrickBits;
           cache = m.GetBrick(Eigen::Vector3i(bx, by, bz));
         }
-        std::uint8_t* c =
-            cache->data.get() + ((x & 7) | ((y & 7) << kBrickBits) | ((z & 7) << (2 * kBrickBits))) * kCubeBytes;
+        const int li = (x & 7) | ((y & 7) << kBrickBits) | ((z & 7) << (2 * kBrickBits));
+        std::uint8_t* c = cache->data.get() + li;  // meta byte
         if (c[0] & (kEndMark | kRayMark)) return;
         c[0] |= kRayMark;
         m.marked.push_back(c);
         if ((c[0] & kStateMask) != static_cast<std::uint8_t>(CellState::kFree) || !(c[0] & kObserved)) {
-          m.ClearCrossed(c, Eigen::Vector3i(x, y, z));
+          m.ClearCrossed(CubeIn(cache->data.get(), li), Eigen::Vector3i(x, y, z));
         }
       });
     }
@@ -647,22 +666,24 @@ void VoxelGrid::Impl::SetStateNoUpdate(const Eigen::Vector3d& p_W, CellState s) 
   Impl& m = *this;
   Eigen::Vector3i ci;
   if (!p_W.allFinite() || !m.Index(p_W, &ci)) return;
-  std::uint8_t* c = m.Get(ci);
-  c[0] |= kObserved;
+  const Cube c = m.GetCube(ci);
+  std::uint8_t& inliers = c.r[0];
+  *c.m |= kObserved;
   const int thr = m.opt.obstacle_threshold;
   switch (s) {
-    case CellState::kObstacle: c[1] = static_cast<std::uint8_t>(std::max<int>(c[1], thr)); break;
+    case CellState::kObstacle: inliers = static_cast<std::uint8_t>(std::max<int>(inliers, thr)); break;
     case CellState::kOccupied:
-      c[1] = static_cast<std::uint8_t>(thr > 1 ? std::clamp<int>(c[1], 1, thr - 1) : std::max<int>(c[1], 1));
+      inliers =
+          static_cast<std::uint8_t>(thr > 1 ? std::clamp<int>(inliers, 1, thr - 1) : std::max<int>(inliers, 1));
       break;
     case CellState::kFree:
     case CellState::kUnknown:
-      c[1] = 0;
-      c[0] &= static_cast<std::uint8_t>(~kHasCam);
+      inliers = 0;
+      *c.m &= static_cast<std::uint8_t>(~kHasCam);
       break;
     default: break;
   }
-  m.ChangeState(c, ci, s);
+  m.ChangeState(c.m, ci, s);
 }
 
 void VoxelGrid::MarkTarget(const Eigen::Vector3d& target_W, const std::vector<Eigen::Vector3d>& viewpoints_W) {
@@ -693,16 +714,17 @@ std::size_t VoxelGrid::Vanish(SimTimeNs now, double odometer_m) {
   for (auto& b : m.bricks) {
     if (!b->data) continue;
     for (int i = 0; i < kBrickCubes; ++i) {
-      std::uint8_t* c = b->data.get() + i * kCubeBytes;
+      const Cube cube = CubeIn(b->data.get(), i);
+      std::uint8_t* c = cube.m;
       const CellState s = StateOf(c);
       if (s != CellState::kOccupied && s != CellState::kObstacle) continue;
-      const double age_s = (static_cast<double>(now_t) - Get24(c + 6)) * 0.01;
-      const double travelled_m = (static_cast<double>(now_o) - Get24(c + 9)) * 0.01;
+      const double age_s = (static_cast<double>(now_t) - Get24(cube.r + 5)) * 0.01;
+      const double travelled_m = (static_cast<double>(now_o) - Get24(cube.r + 8)) * 0.01;
       const bool old_t = m.opt.vanish_time_s > 0.0 && age_s > m.opt.vanish_time_s;
       const bool old_d = m.opt.vanish_distance_m > 0.0 && travelled_m > m.opt.vanish_distance_m;
       if (!old_t && !old_d) continue;
       const Eigen::Vector3i ci = b->index * kBrickSide + Eigen::Vector3i(i & 7, (i >> 3) & 7, i >> 6);
-      c[1] = 0;
+      cube.r[0] = 0;
       c[0] &= static_cast<std::uint8_t>(~(kHasCam | kObserved));
       m.ChangeState(c, ci, m.opt.initial_state);
       ++n;
@@ -724,8 +746,8 @@ CellState VoxelGrid::StateAt(const Eigen::Vector3d& p_W) const {
 int VoxelGrid::InliersAt(const Eigen::Vector3d& p_W) const {
   Eigen::Vector3i ci;
   if (!p_W.allFinite() || !impl_->Index(p_W, &ci)) return 0;
-  const std::uint8_t* c = impl_->Find(ci);
-  return c ? c[1] : 0;
+  const auto c = impl_->FindCube(ci);
+  return c ? c->r[0] : 0;
 }
 
 double VoxelGrid::DistanceToObstacle(const Eigen::Vector3d& p_W) const { return impl_->Distance(p_W); }
@@ -817,7 +839,7 @@ std::array<std::size_t, kNumCellStates> VoxelGrid::CountByState() const {
   for (const auto& b : impl_->bricks) {
     if (!b->data) continue;
     for (int i = 0; i < kBrickCubes; ++i) {
-      const std::uint8_t* c = b->data.get() + i * kCubeBytes;
+      const std::uint8_t* c = b->data.get() + i;  // meta byte
       if (c[0] & kObserved) ++n[static_cast<int>(StateOf(c))];
     }
   }
@@ -837,20 +859,22 @@ std::size_t VoxelGrid::ScratchBytes() const {
   std::size_t waves = 0;
   for (const auto& b : m.buckets) waves += b.capacity() * sizeof(Impl::Wave) + sizeof(b);
   return waves + (m.raise_queue.capacity() + m.marked_index.capacity()) * sizeof(Eigen::Vector3i) +
-         m.marked.capacity() * sizeof(std::uint8_t*) + m.marked_point.capacity() * sizeof(std::uint32_t);
+         (m.marked.capacity() + m.end_rest.capacity()) * sizeof(std::uint8_t*) +
+         m.marked_point.capacity() * sizeof(std::uint32_t);
 }
 
 void VoxelGrid::ForEachCube(const std::function<void(const CubeInfo&)>& f) const {
   for (const auto& b : impl_->bricks) {
     if (!b->data) continue;
     for (int i = 0; i < kBrickCubes; ++i) {
-      const std::uint8_t* c = b->data.get() + i * kCubeBytes;
+      const Cube cube = CubeIn(b->data.get(), i);
+      const std::uint8_t* c = cube.m;
       if (!(c[0] & kObserved)) continue;
       CubeInfo info;
       info.index = b->index * kBrickSide + Eigen::Vector3i(i & 7, (i >> 3) & 7, i >> 6);
       info.center = impl_->Center(info.index);
       info.state = StateOf(c);
-      info.inliers = c[1];
+      info.inliers = cube.r[0];
       f(info);
     }
   }
