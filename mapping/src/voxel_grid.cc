@@ -588,14 +588,30 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
   // Neighbouring pixels of a depth image mostly fall into the cube of the point
   // before: that cube is marked already.
   Eigen::Vector3i last(std::numeric_limits<int>::min(), 0, 0);
+  // When the ball of max_range_m around the origin lies inside the index range,
+  // a point within range needs no index-range check.
+  const double reach = (m.opt.max_range_m + m.res) * m.inv_res;
+  const double lim = static_cast<double>(kIndexLimit) - 1.0;
+  const bool ball_inside = ((origin_W.array() * m.inv_res).abs() + reach < lim).all();
+  constexpr int ilim = static_cast<int>(kIndexLimit);
   for (std::size_t i = 0; i < points_W.size(); ++i) {
     const Eigen::Vector3d& p = points_W[i];
-    if (!p.allFinite()) {
-      ++st.skipped_nonfinite;
+    // One comparison rejects both NaN (comparisons false) and out-of-range points.
+    if (!((p - origin_W).squaredNorm() <= range2)) {
+      if (!p.allFinite()) {
+        ++st.skipped_nonfinite;
+      } else {
+        ++st.skipped_range;
+      }
       continue;
     }
     Eigen::Vector3i ci;
-    if ((p - origin_W).squaredNorm() > range2 || !m.Index(p, &ci)) {
+    if (ball_inside) {
+      // Index() without its range check (see there for the shifted truncation).
+      ci = Eigen::Vector3i(static_cast<int>(p.x() * m.inv_res + kIndexLimit) - ilim,
+                           static_cast<int>(p.y() * m.inv_res + kIndexLimit) - ilim,
+                           static_cast<int>(p.z() * m.inv_res + kIndexLimit) - ilim);
+    } else if (!m.Index(p, &ci)) {
       ++st.skipped_range;
       continue;
     }
