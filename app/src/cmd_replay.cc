@@ -47,6 +47,7 @@ struct ReplayArgs {
   std::string out;
   int max_frames = 0;  // 0: all
   std::uint64_t seed = 1;
+  int window_keyframes = -1;  // -1: OdometryOptions' default; 0: no window refinement
 };
 
 // Converts the dataset reader's calibration into the vision module's.
@@ -146,6 +147,11 @@ int RunReplay(const ReplayArgs& args) {
   const bool has_gt = !seq.ground_truth.empty();
   vision::VoPoseSourceOptions vo_opt;
   vo_opt.odometry.egomotion.seed = DeriveSeed(args.seed, "vo.egomotion");
+  if (args.window_keyframes == 0) {
+    vo_opt.odometry.window_refinement = false;
+  } else if (args.window_keyframes > 0) {
+    vo_opt.odometry.window_keyframes = args.window_keyframes;
+  }
   if (has_gt) {
     const auto T0 = GroundTruthAt(seq.ground_truth, seq.frames.front().t_ns);
     if (T0) vo_opt.T_W_B_initial = *T0;
@@ -278,6 +284,9 @@ void AddReplayCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--out", args->out, "Output folder (default out/replay-<dataset name>)");
   sub->add_option("--max-frames", args->max_frames, "Process at most N frames (0: all)")->capture_default_str();
   sub->add_option("--seed", args->seed, "Master seed (RANSAC streams derive from it)")->capture_default_str();
+  sub->add_option("--window-keyframes", args->window_keyframes,
+                  "Keyframes of the VO's sliding-window refinement (0: off; -1: the default)")
+      ->capture_default_str();
   table.Add(sub, [args] {
     ReplayArgs a = *args;
     if (a.out.empty()) {

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
+#include <unordered_map>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -42,6 +45,27 @@ struct StereoOdometry::Keyframe {
   cv::Mat right;
 };
 
+// Keyframes of the sliding-window refinement (see OdometryOptions::window_*).
+struct StereoOdometry::Window {
+  struct Entry {
+    int keyframe_id = -1;
+    // The keyframe's pose as passed on: maps the window's first keyframe's
+    // camera (W) into this keyframe's camera.
+    Transform T_Ck_W = Transform::Identity();
+    // Observations (left, right pixels) of keyframe features on inlier tracks.
+    std::unordered_map<int, std::pair<Eigen::Vector2d, Eigen::Vector2d>> obs;
+    // Feature of this keyframe -> the feature of the previous keyframe it was tracked from.
+    std::unordered_map<int, int> link_to_prev;
+  };
+  std::deque<Entry> entries;
+
+  void Reset(int keyframe_id) {
+    entries.clear();
+    entries.push_back(Entry{});
+    entries.back().keyframe_id = keyframe_id;
+  }
+};
+
 Status OdometryOptions::Validate() const {
   ASV_RETURN_IF_ERROR(features.Validate());
   ASV_RETURN_IF_ERROR(stereo.Validate());
@@ -58,6 +82,10 @@ Status OdometryOptions::Validate() const {
   }
   if (predicted_radius_px < 1) return Status::InvalidInput("odometry: predicted_radius_px must be >= 1");
   if (reloc_min_inliers < 3) return Status::InvalidInput("odometry: reloc_min_inliers must be >= 3");
+  ASV_RETURN_IF_ERROR(window.Validate());
+  if (window_keyframes < 2 || !(window_max_correction_m > 0) || !(window_max_correction_deg > 0)) {
+    return Status::InvalidInput("odometry: window_keyframes >= 2 and window corrections > 0 required");
+  }
   return Status::Ok();
 }
 
@@ -72,7 +100,7 @@ const char* ToString(OdometryMode m) {
 }
 
 StereoOdometry::StereoOdometry(const StereoRig& rig, const OdometryOptions& options)
-    : rig_(rig), options_(options) {
+    : rig_(rig), options_(options), window_(std::make_unique<Window>()) {
   ASV_CHECK(rig.Validate().ok(), rig.Validate().message());
   ASV_CHECK(options.Validate().ok(), options.Validate().message());
 }
@@ -367,7 +395,17 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
       }
       compute_cur_points();
       // Keep the old keyframe if the new one could not be tracked from.
-      if (cur_num_points >= options_.egomotion.min_inliers) make_keyframe();
+      if (cur_num_points >= options_.egomotion.min_inliers) {
+        const int prev_keyframe_id = keyframe_->id;
+        make_keyframe();
+        if (options_.window_refinement && step.mode == OdometryMode::kTracked &&
+            !window_->entries.empty() && window_->entries.back().keyframe_id == prev_keyframe_id) {
+          const auto t0 = Clock::now();
+          RefineOverWindow(quads, corr_quad, &step);
+          step.timings.window_ms = MsSince(t0);
+          last_T_C_Ckf_ = Transform::Identity();
+        }
+      }
     }
   }
   bool reinitialised = false;
@@ -394,8 +432,79 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     }
   }
   reinitialised_last_frame_ = reinitialised;
+  // A keyframe that was not appended to the window (first, relocalised or
+  // re-initialised keyframe: no tracks link it to the previous one) starts a new one.
+  if (step.new_keyframe &&
+      (window_->entries.empty() || window_->entries.back().keyframe_id != step.new_keyframe_id)) {
+    window_->Reset(step.new_keyframe_id);
+  }
   step.timings.total_ms = MsSince(t_start);
   return step;
+}
+
+void StereoOdometry::RefineOverWindow(const std::vector<QuadMatch>& quads, const std::vector<int>& corr_quad,
+                                      OdometryStep* step) {
+  auto& entries = window_->entries;
+  Window::Entry& prev = entries.back();
+  Window::Entry cur;
+  cur.keyframe_id = step->new_keyframe_id;
+  for (int k : step->egomotion.inliers) {
+    const QuadMatch& q = quads[corr_quad[k]];
+    prev.obs.try_emplace(q.index_left_prev, q.left_prev, q.right_prev);
+    if (cur.obs.try_emplace(q.index_left_cur, q.left_cur, q.right_cur).second) {
+      cur.link_to_prev.emplace(q.index_left_cur, q.index_left_prev);
+    }
+  }
+  cur.T_Ck_W = step->egomotion.T_C_Cref * prev.T_Ck_W;
+  entries.push_back(std::move(cur));
+  while (static_cast<int>(entries.size()) > options_.window_keyframes) {
+    entries.pop_front();
+    const Transform T_W_Wnew = entries.front().T_Ck_W.inverse();
+    for (Window::Entry& e : entries) e.T_Ck_W = e.T_Ck_W * T_W_Wnew;
+    entries.front().link_to_prev.clear();
+  }
+  const Transform T_prev_Wcur = entries[entries.size() - 2].T_Ck_W;  // after re-basing
+
+  // Tracks: a keyframe's observation continues the track of the feature it
+  // was tracked from in the previous keyframe, or starts a new point
+  // triangulated from its own stereo observation.
+  WindowProblem problem;
+  std::vector<std::unordered_map<int, int>> track(entries.size());
+  const PinholeCamera& cam = rig_.camera;
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    problem.T_Ck_W.push_back(entries[k].T_Ck_W);
+    for (const auto& [f, lr] : entries[k].obs) {
+      int id = -1;
+      if (k > 0) {
+        const auto link = entries[k].link_to_prev.find(f);
+        if (link != entries[k].link_to_prev.end()) {
+          const auto t = track[k - 1].find(link->second);
+          if (t != track[k - 1].end()) id = t->second;
+        }
+      }
+      if (id < 0) {
+        const double d = lr.first.x() - lr.second.x();
+        if (d < options_.min_disparity_px) continue;
+        const Eigen::Vector3d p_C = cam.Backproject(lr.first, rig_.DepthAt(d));
+        id = static_cast<int>(problem.points_W.size());
+        problem.points_W.push_back(entries[k].T_Ck_W.inverse() * p_C);
+      }
+      track[k][f] = id;
+      problem.observations.push_back({static_cast<int>(k), id, lr.first, lr.second, true});
+    }
+  }
+  step->window = RefineWindow(rig_, options_.window, &problem);
+  if (!step->window.ran || !(step->window.final_rms_px < step->window.initial_rms_px)) return;
+  // The new keyframe relative to the previous one as that was passed on.
+  const Transform T_C_Cprev = problem.T_Ck_W.back() * T_prev_Wcur.inverse();
+  const Transform d = step->egomotion.T_C_Cref.inverse() * T_C_Cprev;
+  if (d.translation().norm() > options_.window_max_correction_m ||
+      RadToDeg(RotationAngle(d)) > options_.window_max_correction_deg) {
+    return;
+  }
+  step->egomotion.T_C_Cref = T_C_Cprev;
+  entries.back().T_Ck_W = problem.T_Ck_W.back();
+  step->window_applied = true;
 }
 
 }  // namespace asv::vision

@@ -28,6 +28,7 @@
 #include "asv/vision/egomotion.h"
 #include "asv/vision/features.h"
 #include "asv/vision/stereo_matcher.h"
+#include "asv/vision/window_refinement.h"
 
 namespace asv::vision {
 
@@ -85,6 +86,18 @@ struct OdometryOptions {
   // indoor-test1 60 s flight the end rotation drift was 0.67 / 1.22 / 0.72 deg
   // (seeds 1-3) with them and 1.84 deg with the tracks' points.
   bool keyframe_points_from_tracks = false;
+  // Sliding-window refinement (window_refinement.h) when a tracked frame
+  // becomes a keyframe: the last `window_keyframes` keyframes (the oldest
+  // fixed) and the inlier tracks linking consecutive ones. The new keyframe's
+  // refined pose replaces its motion estimate (relative to the previous
+  // keyframe as it was passed on); a correction larger than
+  // window_max_correction_m / _deg, or one that does not lower the RMS, is
+  // discarded.
+  bool window_refinement = true;
+  int window_keyframes = 5;
+  WindowRefinementOptions window;
+  double window_max_correction_m = 0.05;
+  double window_max_correction_deg = 1.0;
 
   Status Validate() const;
 };
@@ -102,6 +115,7 @@ struct OdometryTimings {
   double features_ms = 0.0;
   double matching_ms = 0.0;       // circular + stereo + reloc descriptor matching
   double egomotion_ms = 0.0;
+  double window_ms = 0.0;         // sliding-window refinement (keyframe frames only)
   double total_ms = 0.0;
 };
 
@@ -111,6 +125,10 @@ struct OdometryStep {
   // p_C = T_C_Ckf * p_Ckf. Valid for kTracked / kRelocalised.
   int keyframe_id = -1;
   EgomotionSummary egomotion;
+  // The sliding-window refinement on this frame (ran only on a keyframe frame)
+  // and whether its correction was applied to `egomotion.T_C_Cref`.
+  WindowRefinementSummary window;
+  bool window_applied = false;
   // True when this frame became the new keyframe (id = new_keyframe_id).
   bool new_keyframe = false;
   int new_keyframe_id = -1;
@@ -138,10 +156,16 @@ class StereoOdometry {
   bool has_keyframe() const;
 
  private:
+  // Appends the new keyframe (this tracked frame) to the window, refines the
+  // window and applies the correction to step->egomotion.T_C_Cref.
+  void RefineOverWindow(const std::vector<QuadMatch>& quads, const std::vector<int>& corr_quad,
+                        OdometryStep* step);
   struct Keyframe;
+  struct Window;
   StereoRig rig_;
   OdometryOptions options_;
   std::unique_ptr<Keyframe> keyframe_;
+  std::unique_ptr<Window> window_;  // keyframes of the sliding-window refinement
   int next_keyframe_id_ = 0;
   int frames_since_keyframe_ = 0;
   std::optional<Transform> last_T_C_Ckf_;  // last usable frame relative to the keyframe
