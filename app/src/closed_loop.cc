@@ -225,6 +225,11 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   gopt.resolution_m = 0.10;
   gopt.max_distance_m = 2.0;
   gopt.max_range_m = 8.0;
+  // The vehicle stays inside the bounds (the planner keeps its hull inside): the
+  // distance field is not kept beyond them, so a ground plane at the bounds'
+  // floor (the plant) costs its halo above the ground only.
+  gopt.distance_clip_min = sc.bounds.min;
+  gopt.distance_clip_max = sc.bounds.max;
   mapping::VoxelGrid grid(gopt);
 
   // Vehicle.

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -177,6 +178,17 @@ struct VoxelGrid::Impl {
     std::uint16_t d2;     // <= 127^2 * 3 < 2^16
   };
   std::vector<std::vector<Wave>> buckets;
+  // Buffers of expanded buckets, handed to buckets that start filling: a bulk
+  // update then grows few vectors from nothing (no copying, no fresh pages).
+  std::vector<std::vector<Wave>> spare;
+  void Push(int bucket, const Wave& w) {
+    std::vector<Wave>& v = buckets[static_cast<std::size_t>(bucket)];
+    if (v.capacity() == 0 && !spare.empty()) {
+      v.swap(spare.back());
+      spare.pop_back();
+    }
+    v.push_back(w);
+  }
 
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
 
@@ -468,8 +480,8 @@ struct VoxelGrid::Impl {
           raise_queue.push_back(ni);
         } else {
           const int d2 = SiteOffset(n).squaredNorm();
-          buckets[static_cast<std::size_t>(std::min(d2, max_d2))].push_back(
-              {FindBrickIndex(BrickOf(ni)), static_cast<std::uint16_t>(LocalIndex(ni)), static_cast<std::uint16_t>(d2)});
+          Push(std::min(d2, max_d2),
+               {FindBrickIndex(BrickOf(ni)), static_cast<std::uint16_t>(LocalIndex(ni)), static_cast<std::uint16_t>(d2)});
         }
       }
     }
@@ -477,7 +489,7 @@ struct VoxelGrid::Impl {
       if (StateOf(Get(ci)) != CellState::kObstacle) continue;
       const std::uint32_t bi = GetSiteBrickIndex(BrickOf(ci));
       PutSite(bricks[bi]->site + LocalIndex(ci) * 3, Eigen::Vector3i::Zero());
-      buckets[0].push_back({bi, static_cast<std::uint16_t>(LocalIndex(ci)), 0});
+      Push(0, {bi, static_cast<std::uint16_t>(LocalIndex(ci)), 0});
     }
     for (int b = 0; b <= max_d2; ++b) {
       // The bucket may grow while it is expanded (neighbours at the same distance).
@@ -486,6 +498,7 @@ struct VoxelGrid::Impl {
         ExpandSite(w, b);
       }
       buckets[b].clear();
+      if (buckets[b].capacity() > 0) spare.push_back(std::move(buckets[b]));  // leaves buckets[b] empty
     }
     added.clear();
     removed.clear();
@@ -495,10 +508,8 @@ struct VoxelGrid::Impl {
     if (removed.capacity() > 4096) std::vector<Eigen::Vector3i>().swap(removed);
     // A bulk update (a rasterised plant) can leave buckets of hundreds of MB: give them back.
     std::size_t cap = 0;
-    for (const auto& bu : buckets) cap += bu.capacity();
-    if (cap * sizeof(Wave) > (std::size_t{64} << 20)) {
-      for (auto& bu : buckets) std::vector<Wave>().swap(bu);
-    }
+    for (const auto& bu : spare) cap += bu.capacity();
+    if (cap * sizeof(Wave) > (std::size_t{64} << 20)) spare.clear();
   }
 
   // One lower-wave step: the cube of w (pushed with squared distance w.d2, now
@@ -515,25 +526,34 @@ struct VoxelGrid::Impl {
     // Interior of its brick and of the clip box: every neighbour is in cb and clipped in.
     const bool interior = lc.minCoeff() >= 1 && lc.maxCoeff() <= 6 &&
                           (ci.array() > clip_lo.array()).all() && (ci.array() < clip_hi.array()).all();
+    // On a brick's border: the neighbour bricks (3 x 3 x 3 around cb), looked up once each.
+    std::uint32_t near[27];
+    if (!interior) std::fill(std::begin(near), std::end(near), kNoBrick);
     for (int k = 0; k < 26; ++k) {
       const Eigen::Vector3i& d = kNeighbours.d[k];
-      if (d.dot(back) > 0) continue;  // towards the site
+      // Only strictly away from the site (the site itself, back = 0, offers all 26).
+      if (d.dot(back) > 0 || (d.dot(back) == 0 && back != Eigen::Vector3i::Zero())) continue;
       const Eigen::Vector3i off = back - d;  // site - neighbour
       const int d2 = off.squaredNorm();
       if (d2 > max_d2) continue;
       std::uint32_t nb = w.brick;
       int nl = w.local + kNeighbours.local[k];
       if (!interior) {
-        const Eigen::Vector3i ni = ci + d;
-        if (!InClip(ni)) continue;
-        nb = GetSiteBrickIndex(BrickOf(ni));  // may allocate: bricks are heap-allocated, cb stays valid
-        nl = LocalIndex(ni);
+        if (!InClip(ci + d)) continue;
+        const Eigen::Vector3i nlc = lc + d;  // local coordinates, -1 .. 8
+        const Eigen::Vector3i bd(nlc.x() >> kBrickBits, nlc.y() >> kBrickBits, nlc.z() >> kBrickBits);  // -1, 0, 1
+        const int slot = (bd.x() + 1) + 3 * (bd.y() + 1) + 9 * (bd.z() + 1);
+        if (near[slot] == kNoBrick) {
+          // May allocate: bricks are heap-allocated, so cb stays valid.
+          near[slot] = (bd.x() | bd.y() | bd.z()) == 0 ? w.brick : GetSiteBrickIndex(cb->index + bd);
+        }
+        nb = near[slot];
+        nl = (nlc.x() & 7) | ((nlc.y() & 7) << kBrickBits) | ((nlc.z() & 7) << (2 * kBrickBits));
       }
       std::int8_t* n = bricks[nb]->site + nl * 3;
       if (HasSite(n) && SiteOffset(n).squaredNorm() <= d2) continue;
       PutSite(n, off);
-      buckets[static_cast<std::size_t>(std::max(d2, b))].push_back(
-          {nb, static_cast<std::uint16_t>(nl), static_cast<std::uint16_t>(d2)});
+      Push(std::max(d2, b), {nb, static_cast<std::uint16_t>(nl), static_cast<std::uint16_t>(d2)});
     }
   }
 
@@ -874,6 +894,7 @@ std::size_t VoxelGrid::ScratchBytes() const {
   const Impl& m = *impl_;
   std::size_t waves = 0;
   for (const auto& b : m.buckets) waves += b.capacity() * sizeof(Impl::Wave) + sizeof(b);
+  for (const auto& b : m.spare) waves += b.capacity() * sizeof(Impl::Wave) + sizeof(b);
   return waves + (m.raise_queue.capacity() + m.marked_index.capacity()) * sizeof(Eigen::Vector3i) +
          (m.marked.capacity() + m.end_rest.capacity()) * sizeof(std::uint8_t*) +
          m.marked_point.capacity() * sizeof(std::uint32_t);
