@@ -22,14 +22,20 @@ void AddBenchVoCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--scenario", opt->scenario, "Scenario name or YAML path")->capture_default_str();
   sub->add_option("--frames", opt->frames, "Frames to render and time")->capture_default_str();
   sub->add_option("--seed", opt->seed, "Render and RANSAC seed")->capture_default_str();
+  sub->add_option("--window-keyframes", opt->window_keyframes,
+                  "Keyframes of the sliding-window refinement (>= 2: on; 0: off; -1: the default, off)")
+      ->capture_default_str();
   table.Add(sub, [opt, json] {
     auto seq = bench::RenderVoBenchSequence(*opt);
     if (!seq.ok()) return ReportStatus("bench vo", seq.status());
-    const bench::VoBenchResult r = bench::TimeVo(*seq, opt->seed);
+    const bench::VoBenchResult r = bench::TimeVo(*seq, opt->seed, opt->window_keyframes);
     nlohmann::json j;
     j["vo_ms_median"] = r.vo_ms_median;
     j["vo_ms_p95"] = r.vo_ms_p95;
     j["vo_ms_max"] = r.vo_ms_max;
+    j["window_runs"] = r.window_runs;
+    j["window_ms_median"] = r.window_ms_median;
+    j["window_ms_max"] = r.window_ms_max;
     j["features_ms_median"] = r.features_ms_median;
     j["matching_ms_median"] = r.matching_ms_median;
     j["egomotion_ms_median"] = r.egomotion_ms_median;

@@ -47,7 +47,7 @@ struct ReplayArgs {
   std::string out;
   int max_frames = 0;  // 0: all
   std::uint64_t seed = 1;
-  int window_keyframes = -1;  // -1: OdometryOptions' default; 0: no window refinement
+  int window_keyframes = -1;  // >= 2: window refinement on; 0: off; -1: OdometryOptions' default
 };
 
 // Converts the dataset reader's calibration into the vision module's.
@@ -119,6 +119,9 @@ int RunReplay(const ReplayArgs& args) {
     return ReportStatus(cmd, Status::InvalidInput(fmt::format("--format must be euroc or kitti, got '{}'", args.format)));
   }
   if (args.max_frames < 0) return ReportStatus(cmd, Status::InvalidInput("--max-frames must be >= 0"));
+  if (args.window_keyframes == 1 || args.window_keyframes < -1) {
+    return ReportStatus(cmd, Status::InvalidInput("--window-keyframes must be -1, 0 or >= 2"));
+  }
   auto seq_or = args.format == "euroc" ? datasets::ReadEuroc(args.dataset)
                                        : datasets::ReadKittiOdometry(args.dataset);
   if (!seq_or.ok()) {
@@ -150,6 +153,7 @@ int RunReplay(const ReplayArgs& args) {
   if (args.window_keyframes == 0) {
     vo_opt.odometry.window_refinement = false;
   } else if (args.window_keyframes > 0) {
+    vo_opt.odometry.window_refinement = true;
     vo_opt.odometry.window_keyframes = args.window_keyframes;
   }
   if (has_gt) {
@@ -285,7 +289,7 @@ void AddReplayCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--max-frames", args->max_frames, "Process at most N frames (0: all)")->capture_default_str();
   sub->add_option("--seed", args->seed, "Master seed (RANSAC streams derive from it)")->capture_default_str();
   sub->add_option("--window-keyframes", args->window_keyframes,
-                  "Keyframes of the VO's sliding-window refinement (0: off; -1: the default)")
+                  "Keyframes of the VO's sliding-window refinement (>= 2: on; 0: off; -1: the default, off)")
       ->capture_default_str();
   table.Add(sub, [args] {
     ReplayArgs a = *args;

@@ -17,6 +17,9 @@ namespace asv::bench {
 Status VoBenchOptions::Validate() const {
   if (frames < 2) return Status::InvalidInput("vo bench: frames must be >= 2");
   if (!(rate_hz > 0)) return Status::InvalidInput("vo bench: rate_hz must be > 0");
+  if (window_keyframes == 1 || window_keyframes < -1) {
+    return Status::InvalidInput("vo bench: window_keyframes must be -1, 0 or >= 2");
+  }
   return Status::Ok();
 }
 
@@ -62,13 +65,19 @@ double ThreadCpuMs() {
 
 }  // namespace
 
-VoBenchResult TimeVo(const VoBenchSequence& seq, std::uint64_t seed) {
+VoBenchResult TimeVo(const VoBenchSequence& seq, std::uint64_t seed, int window_keyframes) {
   using Clock = std::chrono::steady_clock;
   vision::VoPoseSourceOptions vo_opt;
   vo_opt.odometry.egomotion.seed = seed;
+  if (window_keyframes == 0) {
+    vo_opt.odometry.window_refinement = false;
+  } else if (window_keyframes > 0) {
+    vo_opt.odometry.window_refinement = true;
+    vo_opt.odometry.window_keyframes = window_keyframes;
+  }
   if (!seq.frames.empty() && seq.frames.front().T_W_B_true) vo_opt.T_W_B_initial = *seq.frames.front().T_W_B_true;
   vision::VoPoseSource vo(seq.rig, vo_opt);
-  std::vector<double> total, cpu, feat, match, ego, filt, inl;
+  std::vector<double> total, cpu, feat, match, ego, filt, inl, win;
   for (std::size_t i = 0; i < seq.frames.size(); ++i) {
     const double c0 = ThreadCpuMs();
     const auto t0 = Clock::now();
@@ -83,6 +92,7 @@ VoBenchResult TimeVo(const VoBenchSequence& seq, std::uint64_t seed) {
     ego.push_back(e->timings.egomotion_ms);
     filt.push_back(e->timings.filter_ms);
     inl.push_back(e->stats.inliers);
+    if (e->timings.window_ms > 0) win.push_back(e->timings.window_ms);
   }
   VoBenchResult r;
   r.frames = static_cast<int>(total.size());
@@ -112,6 +122,11 @@ VoBenchResult TimeVo(const VoBenchSequence& seq, std::uint64_t seed) {
   r.vo_cpu_ms_median = SamplePercentile(cpu, 0.5);
   r.vo_cpu_ms_p95 = SamplePercentile(cpu, 0.95);
   r.vo_failures = vo.vo_failures();
+  r.window_runs = static_cast<int>(win.size());
+  if (!win.empty()) {
+    r.window_ms_median = SamplePercentile(win, 0.5);
+    r.window_ms_max = SamplePercentile(win, 1.0);
+  }
   r.renderer = seq.renderer;
   return r;
 }

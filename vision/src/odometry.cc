@@ -182,6 +182,7 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
         if (p) step.inlier_points_C.push_back(*p);
       }
       make_keyframe();
+      window_->Reset(step.new_keyframe_id);
       step.mode = OdometryMode::kInitialised;
     } else {
       step.mode = OdometryMode::kLost;

@@ -38,6 +38,32 @@ std::pair<cv::Mat, cv::Mat> Frame(const cv::Mat& texture, int k) {
   return {left, right};
 }
 
+// With every frame a keyframe, the sliding-window refinement runs on each
+// tracked frame over the tracks linking the keyframes; the chained motion stays
+// on the true lateral path (same 5 mm per step bound as the plain tracking).
+TEST(StereoOdometry, WindowRefinementRunsOnKeyframesAndKeepsTheChainOnPath) {
+  const cv::Mat scene = testing::RandomTexture(480, 240, 41);
+  OdometryOptions o;
+  o.window_refinement = true;
+  o.keyframe_max_frames = 1;
+  StereoOdometry vo(MakeRig(), o);
+  Transform T_C_C0 = Transform::Identity();
+  int ran = 0;
+  for (int k = 0; k < 6; ++k) {
+    const auto [l, r] = Frame(scene, k);
+    auto s = vo.Process(l, r);
+    ASSERT_TRUE(s.ok()) << s.status().message();
+    if (k == 0) continue;
+    ASSERT_EQ(s->mode, OdometryMode::kTracked) << k << " " << s->egomotion.message;
+    ASSERT_TRUE(s->new_keyframe);
+    if (s->window.ran) ++ran;
+    T_C_C0 = s->egomotion.T_C_Cref * T_C_C0;
+    EXPECT_NEAR(T_C_C0.translation().x(), -kStepM * k, 0.005 * k) << k;
+    EXPECT_NEAR(T_C_C0.translation().y(), 0.0, 0.005 * k) << k;
+  }
+  EXPECT_EQ(ran, 5);  // every keyframe after the first extends the window
+}
+
 TEST(StereoOdometry, TracksLateralMotionAndReinitialisesOnAnUnrelatedScene) {
   const cv::Mat scene_a = testing::RandomTexture(480, 240, 41);
   const cv::Mat scene_b = testing::RandomTexture(480, 240, 42);

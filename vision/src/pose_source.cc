@@ -63,6 +63,7 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
   out.timings.features_ms = step.timings.features_ms;
   out.timings.matching_ms = step.timings.matching_ms;
   out.timings.egomotion_ms = step.timings.egomotion_ms;
+  out.timings.window_ms = step.timings.window_ms;
 
   const auto t_filter = Clock::now();
   const Transform& T_B_C = rig_.T_B_C0;

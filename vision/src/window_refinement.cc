@@ -11,28 +11,38 @@
 namespace asv::vision {
 namespace {
 
-// Reprojection of a point of W into one camera of keyframe k: pose block
-// [angle-axis (3), translation (3)] of T_Ck_W, camera at offset_x (metres) along
-// x of C_k (0 left, baseline right).
+// Reprojection of a point of W into keyframe k: pose block [angle-axis (3),
+// translation (3)] of T_Ck_W; residuals (pixels) of the left image and, for
+// kStereo, of the right image (camera at +baseline along x of C_k). One block
+// per observation keeps the problem small (a stereo observation is one block
+// of 4 residuals; its robust loss acts on the pair, a wrong match being wrong
+// in both images).
+template <bool kStereo>
 struct WindowReprojectionCost {
-  WindowReprojectionCost(const Eigen::Vector2d& uv, const PinholeCamera& cam, double offset_x)
-      : uv_(uv), fx_(cam.fx), fy_(cam.fy), cx_(cam.cx), cy_(cam.cy), offset_x_(offset_x) {}
+  WindowReprojectionCost(const WindowObservation& o, const StereoRig& rig)
+      : l_(o.left), r_(o.right), fx_(rig.camera.fx), fy_(rig.camera.fy), cx_(rig.camera.cx),
+        cy_(rig.camera.cy), b_(rig.baseline_m) {}
 
   template <typename T>
   bool operator()(const T* pose, const T* p_W, T* residual) const {
     T q[3];
     ceres::AngleAxisRotatePoint(pose, p_W, q);
-    q[0] += pose[3] - T(offset_x_);
+    q[0] += pose[3];
     q[1] += pose[4];
     q[2] += pose[5];
     if (q[2] < T(1e-6)) q[2] = T(1e-6);  // behind the camera: huge residual, not NaN
-    residual[0] = T(fx_) * q[0] / q[2] + T(cx_) - T(uv_.x());
-    residual[1] = T(fy_) * q[1] / q[2] + T(cy_) - T(uv_.y());
+    const T iz = T(1.0) / q[2];
+    residual[0] = T(fx_) * q[0] * iz + T(cx_) - T(l_.x());
+    residual[1] = T(fy_) * q[1] * iz + T(cy_) - T(l_.y());
+    if constexpr (kStereo) {
+      residual[2] = T(fx_) * (q[0] - T(b_)) * iz + T(cx_) - T(r_.x());
+      residual[3] = T(fy_) * q[1] * iz + T(cy_) - T(r_.y());
+    }
     return true;
   }
 
-  Eigen::Vector2d uv_;
-  double fx_, fy_, cx_, cy_, offset_x_;
+  Eigen::Vector2d l_, r_;
+  double fx_, fy_, cx_, cy_, b_;
 };
 
 using PoseBlock = std::array<double, 6>;
@@ -93,18 +103,16 @@ WindowRefinementSummary RefineWindow(const StereoRig& rig, const WindowRefinemen
     double* pose = poses[o.keyframe].data();
     double* p = problem->points_W[o.point].data();
     used[o.point] = true;
-    ceres_problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<WindowReprojectionCost, 2, 6, 3>(
-            new WindowReprojectionCost(o.left, rig.camera, 0.0)),
-        new ceres::HuberLoss(options.huber_px), pose, p);
-    ++summary.num_residuals;
-    if (o.has_right) {
-      ceres_problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<WindowReprojectionCost, 2, 6, 3>(
-              new WindowReprojectionCost(o.right, rig.camera, rig.baseline_m)),
-          new ceres::HuberLoss(options.huber_px), pose, p);
-      ++summary.num_residuals;
-    }
+    ceres::CostFunction* cost =
+        o.has_right ? static_cast<ceres::CostFunction*>(
+                          new ceres::AutoDiffCostFunction<WindowReprojectionCost<true>, 4, 6, 3>(
+                              new WindowReprojectionCost<true>(o, rig)))
+                    : new ceres::AutoDiffCostFunction<WindowReprojectionCost<false>, 2, 6, 3>(
+                          new WindowReprojectionCost<false>(o, rig));
+    // The stereo pair shares one loss: its scale grows by sqrt(2) with the 4 residuals.
+    const double scale = options.huber_px * (o.has_right ? std::sqrt(2.0) : 1.0);
+    ceres_problem.AddResidualBlock(cost, new ceres::HuberLoss(scale), pose, p);
+    summary.num_residuals += o.has_right ? 2 : 1;
   }
   for (bool u : used) summary.num_points += u ? 1 : 0;
   if (summary.num_points == 0 || !ceres_problem.HasParameterBlock(poses[0].data())) {

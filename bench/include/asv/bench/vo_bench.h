@@ -21,6 +21,8 @@ struct VoBenchOptions {
   int frames = 60;                        // rendered frames (at 15 Hz) to time
   double rate_hz = 15.0;
   std::uint64_t seed = 1;
+  // Keyframes of the VO's sliding-window refinement: >= 2 on, 0 off, -1 the default (off).
+  int window_keyframes = -1;
   Status Validate() const;
 };
 
@@ -48,12 +50,15 @@ struct VoBenchResult {
   // core; the CPU figures do not.
   double vo_cpu_ms_median = 0.0, vo_cpu_ms_p95 = 0.0;
   int vo_failures = 0;
+  // Sliding-window refinement: frames it ran on and its median / max time there.
+  int window_runs = 0;
+  double window_ms_median = 0.0, window_ms_max = 0.0;
   std::string renderer;
 };
 
 // Runs a fresh VoPoseSource over the sequence, timing each Update (steady clock,
 // this thread only). The first frame (initialisation, no motion) is not counted.
-VoBenchResult TimeVo(const VoBenchSequence& sequence, std::uint64_t seed);
+VoBenchResult TimeVo(const VoBenchSequence& sequence, std::uint64_t seed, int window_keyframes = -1);
 
 // Median / percentile (linear interpolation) of a sample.
 double SamplePercentile(std::vector<double> v, double p);

@@ -92,8 +92,14 @@ struct OdometryOptions {
   // refined pose replaces its motion estimate (relative to the previous
   // keyframe as it was passed on); a correction larger than
   // window_max_correction_m / _deg, or one that does not lower the RMS, is
-  // discarded.
-  bool window_refinement = true;
+  // discarded. Off by default: on the rendered 60 s flights (5 keyframes,
+  // 10 iterations) it lowers the rotation drift (indoor-test1 0.0375 ->
+  // 0.0289 deg/m, plant-HH 0.0105 -> 0.0086 deg/m) but not the translation
+  // drift (0.13 -> 0.16 %, 0.86 -> 0.88 %), and its 11.5 ms median per keyframe
+  // lifts `asv bench vo` p95 to 24 ms (target 15); with 4 iterations or 3
+  // keyframes it fits the budget (p95 13.6-15.1 ms) but plant-HH drifts
+  // 1.0-1.6 %. See bench/RESULTS.md (VO section).
+  bool window_refinement = false;
   int window_keyframes = 5;
   WindowRefinementOptions window;
   double window_max_correction_m = 0.05;

@@ -47,6 +47,7 @@ struct PoseSourceTimings {
   double features_ms = 0.0;
   double matching_ms = 0.0;
   double egomotion_ms = 0.0;
+  double window_ms = 0.0;  // sliding-window refinement (keyframe frames)
   double filter_ms = 0.0;
   double total_ms = 0.0;  // the whole step
 };
