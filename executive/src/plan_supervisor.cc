@@ -212,9 +212,23 @@ struct PlanSupervisor::Impl {
     m.kind = Micro::kTrajectory;
     m.name = "follow_path";
     m.mode = ControlMode::kFreeFlight;
+    // The path's yaw points to the next waypoint (section 1.2): the vehicle turns
+    // on the spot to face each segment, flies it facing forward (so the forward
+    // stereo rig sees what lies ahead: the map in front is built before the
+    // vehicle gets there), and turns to the goal's yaw at the end. A segment with
+    // less than 1 cm of horizontal extent keeps the heading it has.
+    double heading = path.empty() ? 0.0 : path.front().yaw_rad;
     for (size_t i = 1; i < path.size(); ++i) {
+      const Eigen::Vector3d d = path[i].p - path[i - 1].p;
+      if (d.head<2>().norm() >= 0.01) heading = std::atan2(d.y(), d.x());
+      m.points.push_back(path[i - 1].p);  // turn on the spot (merged when already facing it)
+      m.yaws.push_back(heading);
       m.points.push_back(path[i].p);
-      m.yaws.push_back(path[i].yaw_rad);
+      m.yaws.push_back(heading);
+    }
+    if (path.size() >= 2) {
+      m.points.push_back(path.back().p);
+      m.yaws.push_back(path.back().yaw_rad);
     }
     m.speed_mps = cautious ? opt.speed_min_mps : opt.speed_max_mps;
     m.monitored = true;
