@@ -66,7 +66,8 @@ Result<MapBenchFigures> MeasureMap(int stride, int repetitions) {
   f.points = pts.size();
   f.repetitions = repetitions;
   std::vector<double> asv, esdf, om, asv_ep, om_ep;
-  for (int r = 0; r < repetitions; ++r) {
+  // Repetition -1 warms the heap and caches for both libraries and is not recorded.
+  for (int r = -1; r < repetitions; ++r) {
     {
       mapping::VoxelGrid g(GridOptions());
       asv.push_back(g.InsertPoints(pts, cloud->origin_W, 0, 0.0).time_ms);
@@ -96,6 +97,8 @@ Result<MapBenchFigures> MeasureMap(int stride, int repetitions) {
       om_ep.push_back(b.UpdateEndpoints(pts));
     }
   }
+  auto drop_warmup = [](std::vector<double>* v) { v->erase(v->begin()); };
+  for (auto* v : {&asv, &esdf, &om, &asv_ep, &om_ep}) drop_warmup(v);
   f.asv_ms = Median(asv);
   f.asv_esdf_ms = Median(esdf);
   f.octomap_ms = Median(om);
