@@ -182,10 +182,9 @@ const RenderedFlight& IndoorFlight() {
   return flight;
 }
 
-double Odometer(const std::vector<std::pair<SimTimeNs, Transform>>& poses, std::size_t i) {
-  double d = 0.0;
-  for (std::size_t k = 1; k <= i; ++k) d += (poses[k].second.translation() - poses[k - 1].second.translation()).norm();
-  return d;
+// Length of the step from frame i - 1 to frame i (0 for the first), metres.
+double StepLength(const std::vector<std::pair<SimTimeNs, Transform>>& poses, std::size_t i) {
+  return i == 0 ? 0.0 : (poses[i].second.translation() - poses[i - 1].second.translation()).norm();
 }
 
 TEST(MappingTruth, RenderedDepthAlongTheDefaultFlight) {
@@ -197,7 +196,9 @@ TEST(MappingTruth, RenderedDepthAlongTheDefaultFlight) {
   const StereoRig rig = StereoRig::Default();
   constexpr int kStride = 4;
   SeenCubes seen(o.hover_guard_m);
+  double odometer = 0.0;
   for (std::size_t i = 0; i < fl.frames.size(); ++i) {
+    odometer += StepLength(fl.poses, i);
     const Transform T_W_C = fl.poses[i].second * rig.T_B_C0;
     const cv::Mat& depth = fl.frames[i].depth_m;
     std::vector<Vector3d> pts;
@@ -216,7 +217,7 @@ TEST(MappingTruth, RenderedDepthAlongTheDefaultFlight) {
       }
     }
     seen.Frame(frame_seen, T_W_C.translation());
-    grid.InsertPoints(pts, T_W_C.translation(), fl.poses[i].first, Odometer(fl.poses, i));
+    grid.InsertPoints(pts, T_W_C.translation(), fl.poses[i].first, odometer);
   }
   const TruthScore s = Score(grid, truth, seen.counts());
   std::printf("rendered depth, indoor-test1 default flight (90 frames): %zu obstacle cubes, %.4f within one cube of a "
@@ -241,7 +242,9 @@ TEST(MappingTruth, TriangulatedVoPointsAlongTheDefaultFlight) {
   vision::VoPoseSource source(rig, vo);
   SeenCubes seen(o.hover_guard_m);
   std::size_t points = 0;
+  double odometer = 0.0;
   for (std::size_t i = 0; i < fl.frames.size(); ++i) {
+    odometer += StepLength(fl.poses, i);
     vision::PoseSourceInput in;
     in.t_ns = fl.poses[i].first;
     in.left = fl.frames[i].left;
@@ -261,7 +264,7 @@ TEST(MappingTruth, TriangulatedVoPointsAlongTheDefaultFlight) {
     seen.Frame(frame_seen, c_true);
     points += est->points_W.size();
     // Mapping takes the estimated world points and camera origin (what the closed loop does).
-    grid.InsertPoints(est->points_W, est->camera_origin_W, fl.poses[i].first, Odometer(fl.poses, i));
+    grid.InsertPoints(est->points_W, est->camera_origin_W, fl.poses[i].first, odometer);
   }
   const TruthScore s = Score(grid, truth, seen.counts());
   std::printf("triangulated VO inliers, indoor-test1 default flight (90 frames, %zu points): %zu obstacle cubes, %.4f "

@@ -284,16 +284,21 @@ struct VoxelGrid::Impl {
     return i - (x < static_cast<double>(i));
   }
 
+  // The cube of p. Precondition: p / res lies in [-2^23, 2^23) on every axis.
+  // Shifted by 2^23 the values are positive, where truncation is floor (exact:
+  // doubles keep 29 fractional bits at 2^23).
+  Eigen::Vector3i IndexUnchecked(const Eigen::Vector3d& p) const {
+    constexpr double lim = static_cast<double>(kIndexLimit);
+    constexpr int ilim = static_cast<int>(kIndexLimit);
+    return {static_cast<int>(p.x() * inv_res + lim) - ilim, static_cast<int>(p.y() * inv_res + lim) - ilim,
+            static_cast<int>(p.z() * inv_res + lim) - ilim};
+  }
   // Returns false when p is outside the index range (or not finite).
   bool Index(const Eigen::Vector3d& p, Eigen::Vector3i* ci) const {
     const double x = p.x() * inv_res, y = p.y() * inv_res, z = p.z() * inv_res;
     const double lim = static_cast<double>(kIndexLimit);
     if (!(x >= -lim && x < lim && y >= -lim && y < lim && z >= -lim && z < lim)) return false;
-    // Shifted by 2^23 the values are positive, where truncation is floor (exact:
-    // doubles keep 29 fractional bits at 2^23).
-    constexpr int ilim = static_cast<int>(kIndexLimit);
-    *ci = Eigen::Vector3i(static_cast<int>(x + lim) - ilim, static_cast<int>(y + lim) - ilim,
-                          static_cast<int>(z + lim) - ilim);
+    *ci = IndexUnchecked(p);
     return true;
   }
   Eigen::Vector3d Center(const Eigen::Vector3i& ci) const { return (ci.cast<double>().array() + 0.5) * res; }
@@ -513,9 +518,9 @@ struct VoxelGrid::Impl {
   }
 
   // One lower-wave step: the cube of w (pushed with squared distance w.d2, now
-  // in bucket b) offers its site to its 26 neighbours, except those that lie
-  // towards the site (they are reached from cubes nearer to it: brushfire
-  // pruning, about half the neighbours). Stale entries (improved since) are skipped.
+  // in bucket b) offers its site to the neighbours that lie strictly away from
+  // the site (the others are reached from cubes nearer to it: brushfire
+  // pruning); a site itself offers to all 26. Stale entries (improved since) are skipped.
   void ExpandSite(const Wave& w, int b) {
     Brick* cb = bricks[w.brick].get();
     std::int8_t* c = cb->site + w.local * 3;
@@ -526,13 +531,14 @@ struct VoxelGrid::Impl {
     // Interior of its brick and of the clip box: every neighbour is in cb and clipped in.
     const bool interior = lc.minCoeff() >= 1 && lc.maxCoeff() <= 6 &&
                           (ci.array() > clip_lo.array()).all() && (ci.array() < clip_hi.array()).all();
+    const bool is_site = back == Eigen::Vector3i::Zero();
     // On a brick's border: the neighbour bricks (3 x 3 x 3 around cb), looked up once each.
     std::uint32_t near[27];
     if (!interior) std::fill(std::begin(near), std::end(near), kNoBrick);
     for (int k = 0; k < 26; ++k) {
       const Eigen::Vector3i& d = kNeighbours.d[k];
-      // Only strictly away from the site (the site itself, back = 0, offers all 26).
-      if (d.dot(back) > 0 || (d.dot(back) == 0 && back != Eigen::Vector3i::Zero())) continue;
+      const int towards = d.dot(back);
+      if (towards > 0 || (towards == 0 && !is_site)) continue;
       const Eigen::Vector3i off = back - d;  // site - neighbour
       const int d2 = off.squaredNorm();
       if (d2 > max_d2) continue;
@@ -613,7 +619,6 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
   const double reach = (m.opt.max_range_m + m.res) * m.inv_res;
   const double lim = static_cast<double>(kIndexLimit) - 1.0;
   const bool ball_inside = ((origin_W.array() * m.inv_res).abs() + reach < lim).all();
-  constexpr int ilim = static_cast<int>(kIndexLimit);
   for (std::size_t i = 0; i < points_W.size(); ++i) {
     const Eigen::Vector3d& p = points_W[i];
     // One comparison rejects both NaN (comparisons false) and out-of-range points.
@@ -627,10 +632,7 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
     }
     Eigen::Vector3i ci;
     if (ball_inside) {
-      // Index() without its range check (see there for the shifted truncation).
-      ci = Eigen::Vector3i(static_cast<int>(p.x() * m.inv_res + kIndexLimit) - ilim,
-                           static_cast<int>(p.y() * m.inv_res + kIndexLimit) - ilim,
-                           static_cast<int>(p.z() * m.inv_res + kIndexLimit) - ilim);
+      ci = m.IndexUnchecked(p);
     } else if (!m.Index(p, &ci)) {
       ++st.skipped_range;
       continue;
