@@ -13,10 +13,19 @@ namespace {
 
 using namespace asv;
 
-const bench::DepthCloud& Cloud(int stride) {
+// Argument: 1 / 4 the indoor cloud at that pixel stride (rays 1.5-5 m), 11 / 14
+// the plant cloud (rays 8-9.5 m, bench::MakePlantDepthCloud) at stride 1 / 4.
+const bench::DepthCloud& Cloud(int arg) {
   static const bench::DepthCloud full = *bench::MakeIndoorDepthCloud(1, 10.0);
   static const bench::DepthCloud sub = *bench::MakeIndoorDepthCloud(4, 10.0);
-  return stride == 1 ? full : sub;
+  static const bench::DepthCloud plant_full = *bench::MakePlantDepthCloud(1, 10.0);
+  static const bench::DepthCloud plant_sub = *bench::MakePlantDepthCloud(4, 10.0);
+  switch (arg) {
+    case 1: return full;
+    case 4: return sub;
+    case 11: return plant_full;
+    default: return plant_sub;
+  }
 }
 
 mapping::VoxelGridOptions Options(bool rays) {
@@ -32,13 +41,19 @@ mapping::VoxelGridOptions Options(bool rays) {
 // deferred; BM_AsvInsertWithDistanceField includes it).
 void BM_AsvInsertRays(benchmark::State& state) {
   const auto& c = Cloud(static_cast<int>(state.range(0)));
+  mapping::InsertStats st;
+  std::size_t cubes = 0;
   for (auto _ : state) {
     mapping::VoxelGrid g(Options(true));
-    benchmark::DoNotOptimize(g.InsertPoints(c.points_W, c.origin_W, 0, 0.0));
+    st = g.InsertPoints(c.points_W, c.origin_W, 0, 0.0);
+    benchmark::DoNotOptimize(st);
+    cubes = g.NumMapCubes();
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(c.points_W.size()));
+  state.counters["end_cubes"] = static_cast<double>(st.counted);  // one ray each
+  state.counters["map_cubes"] = static_cast<double>(cubes);
 }
-BENCHMARK(BM_AsvInsertRays)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AsvInsertRays)->Arg(1)->Arg(4)->Arg(11)->Arg(14)->Unit(benchmark::kMillisecond);
 
 void BM_AsvInsertWithDistanceField(benchmark::State& state) {
   const auto& c = Cloud(static_cast<int>(state.range(0)));
@@ -62,7 +77,7 @@ void BM_OctoMapInsertPointCloud(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(c.points_W.size()));
 }
-BENCHMARK(BM_OctoMapInsertPointCloud)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OctoMapInsertPointCloud)->Arg(1)->Arg(4)->Arg(11)->Arg(14)->Unit(benchmark::kMillisecond);
 
 void BM_AsvEndpointsOnly(benchmark::State& state) {
   const auto& c = Cloud(1);

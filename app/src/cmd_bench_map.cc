@@ -4,6 +4,7 @@
 // {"asv_ms", "octomap_ms", "speedup", "points", ...} for the cloud (full by default).
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -14,13 +15,14 @@ namespace asv::app {
 namespace {
 
 struct BenchMapArgs {
+  std::string scene = "indoor";
   int stride = 1;
   int repetitions = 5;
   bool json = false;
 };
 
 int Run(const BenchMapArgs& a) {
-  auto f = bench::MeasureMap(a.stride, a.repetitions);
+  auto f = bench::MeasureMap(a.scene, a.stride, a.repetitions);
   if (!f.ok()) return ReportStatus("bench map", f.status());
   nlohmann::json j;
   j["asv_ms"] = f->asv_ms;
@@ -40,12 +42,13 @@ int Run(const BenchMapArgs& a) {
   j["octomap_memory_bytes"] = f->octomap_bytes;
   j["repetitions"] = f->repetitions;
   j["stride"] = a.stride;
+  j["scene"] = a.scene;
   if (a.json) {
     std::printf("%s\n", j.dump().c_str());
     return 0;
   }
-  std::printf("voxel grid vs OctoMap, indoor-test1 depth cloud, stride %d: %zu points, 0.1 m, rays to 10 m\n",
-              a.stride, f->points);
+  std::printf("voxel grid vs OctoMap, %s depth cloud, stride %d: %zu points, 0.1 m, rays to 10 m\n",
+              a.scene.c_str(), a.stride, f->points);
   std::printf("  insert with ray casting: asv %.2f ms, octomap %.2f ms, speedup %.1fx\n", f->asv_ms, f->octomap_ms,
               f->speedup);
   std::printf("  distance-field update after it: %.2f ms\n", f->asv_esdf_ms);
@@ -66,6 +69,9 @@ void AddBenchMapCommand(CLI::App& root, CommandTable& table) {
   CLI::App* sub = group->add_subcommand("map", "Voxel grid vs OctoMap: insertion, endpoint updates, queries, memory");
   auto a = std::make_shared<BenchMapArgs>();
   sub->add_option("--stride", a->stride, "pixel stride of the depth cloud (1: 752 x 480, 4: 188 x 120)")
+      ->capture_default_str();
+  sub->add_option("--scene", a->scene, "depth cloud: indoor (indoor-test1, rays 1.5-5 m) or plant (plant-HH, rays 8-9.5 m)")
+      ->check(CLI::IsMember({"indoor", "plant"}))
       ->capture_default_str();
   sub->add_option("--repetitions", a->repetitions, "runs per figure (medians)")->capture_default_str();
   sub->add_flag("--json", a->json, "print one JSON object");

@@ -14,12 +14,12 @@
 
 namespace asv::bench {
 
-Result<DepthCloud> MakeIndoorDepthCloud(int stride, double max_range_m) {
+Result<DepthCloud> MakeDepthCloud(const std::string& scenario, const Transform& T_W_B, int stride,
+                                  double max_range_m) {
   if (stride < 1) return Status::InvalidInput("stride must be >= 1");
-  auto sc = ResolveScenario("indoor-test1");
+  auto sc = ResolveScenario(scenario);
   if (!sc.ok()) return sc.status();
   const StereoRig rig = StereoRig::Default();
-  const Transform T_W_B = PoseFromYaw(Eigen::Vector3d(0.4, 0.4, 0.5), DegToRad(45.0));
   const Transform T_W_C = T_W_B * rig.T_B_C0;
   DepthCloud out;
   out.origin_W = T_W_C.translation();
@@ -34,6 +34,22 @@ Result<DepthCloud> MakeIndoorDepthCloud(int stride, double max_range_m) {
     }
   }
   return out;
+}
+
+Result<DepthCloud> MakeIndoorDepthCloud(int stride, double max_range_m) {
+  return MakeDepthCloud("indoor-test1", PoseFromYaw(Eigen::Vector3d(0.4, 0.4, 0.5), DegToRad(45.0)), stride,
+                        max_range_m);
+}
+
+Result<DepthCloud> MakePlantDepthCloud(int stride, double max_range_m) {
+  return MakeDepthCloud("plant-HH", PoseFromYaw(Eigen::Vector3d(30.0, 14.0, 8.0), DegToRad(90.0)), stride,
+                        max_range_m);
+}
+
+Result<DepthCloud> MakeBenchDepthCloud(const std::string& scene, int stride, double max_range_m) {
+  if (scene == "indoor") return MakeIndoorDepthCloud(stride, max_range_m);
+  if (scene == "plant") return MakePlantDepthCloud(stride, max_range_m);
+  return Status::InvalidInput("scene must be indoor or plant, got '" + scene + "'");
 }
 
 namespace {
@@ -57,55 +73,64 @@ mapping::VoxelGridOptions GridOptions() {
 
 }  // namespace
 
-Result<MapBenchFigures> MeasureMap(int stride, int repetitions) {
+Result<MapBenchFigures> MeasureMap(const std::string& scene, int stride, int repetitions) {
   if (repetitions < 1) return Status::InvalidInput("repetitions must be >= 1");
-  auto cloud = MakeIndoorDepthCloud(stride, 10.0);
+  auto cloud = MakeBenchDepthCloud(scene, stride, 10.0);
   if (!cloud.ok()) return cloud.status();
   const auto& pts = cloud->points_W;
   MapBenchFigures f;
   f.points = pts.size();
   f.repetitions = repetitions;
-  std::vector<double> asv, esdf, om, asv_ep, om_ep;
-  // Repetition -1 warms the heap and caches for both libraries and is not recorded.
-  for (int r = -1; r < repetitions; ++r) {
-    {
-      mapping::VoxelGrid g(GridOptions());
-      asv.push_back(g.InsertPoints(pts, cloud->origin_W, 0, 0.0).time_ms);
-      f.bytes_per_cube = static_cast<double>(g.MemoryBytes()) / static_cast<double>(g.NumCubes());
-      f.cubes = g.NumCubes();
-      const auto t0 = std::chrono::steady_clock::now();
-      g.UpdateDistanceField();
-      esdf.push_back(MsSince(t0));
-      f.bytes_per_cube_with_halo = static_cast<double>(g.MemoryBytes()) / static_cast<double>(g.NumCubes());
-      f.cubes_with_halo = g.NumCubes();
-      f.asv_bytes = g.MemoryBytes();
-      f.scratch_bytes = g.ScratchBytes();
+  // Each figure runs back to back on fresh maps, after one unrecorded warm-up
+  // run, as Google Benchmark does (bench/map_bench.cc): both libraries are timed
+  // with their own code and data hot, not after the other library evicted them.
+  auto repeat = [repetitions](const auto& run_once) {
+    std::vector<double> ms;
+    for (int r = -1; r < repetitions; ++r) {
+      const double t = run_once();
+      if (r >= 0) ms.push_back(t);
     }
-    {
-      mapping::OctoMapBaseline b(0.1, 10.0);
-      om.push_back(b.InsertPointCloud(pts, cloud->origin_W));
-      f.octomap_bytes = b.MemoryBytes();
-    }
-    {
-      mapping::VoxelGridOptions o = GridOptions();
-      o.ray_clearing = false;
-      mapping::VoxelGrid g(o);
-      asv_ep.push_back(g.InsertPoints(pts, cloud->origin_W, 0, 0.0).time_ms);
-    }
-    {
-      mapping::OctoMapBaseline b(0.1, 10.0);
-      om_ep.push_back(b.UpdateEndpoints(pts));
-    }
-  }
-  auto drop_warmup = [](std::vector<double>* v) { v->erase(v->begin()); };
-  for (auto* v : {&asv, &esdf, &om, &asv_ep, &om_ep}) drop_warmup(v);
+    return ms;
+  };
+  std::vector<double> esdf;
+  const std::vector<double> asv = repeat([&] {
+    mapping::VoxelGrid g(GridOptions());
+    const double ms = g.InsertPoints(pts, cloud->origin_W, 0, 0.0).time_ms;
+    f.bytes_per_cube = static_cast<double>(g.MemoryBytes()) / static_cast<double>(g.NumCubes());
+    f.cubes = g.NumCubes();
+    const auto t0 = std::chrono::steady_clock::now();
+    g.UpdateDistanceField();
+    esdf.push_back(MsSince(t0));
+    f.bytes_per_cube_with_halo = static_cast<double>(g.MemoryBytes()) / static_cast<double>(g.NumCubes());
+    f.cubes_with_halo = g.NumCubes();
+    f.asv_bytes = g.MemoryBytes();
+    f.scratch_bytes = g.ScratchBytes();
+    return ms;
+  });
+  esdf.erase(esdf.begin());  // the warm-up run
+  const std::vector<double> om = repeat([&] {
+    mapping::OctoMapBaseline b(0.1, 10.0);
+    const double ms = b.InsertPointCloud(pts, cloud->origin_W);
+    f.octomap_bytes = b.MemoryBytes();
+    return ms;
+  });
+  const std::vector<double> asv_ep = repeat([&] {
+    mapping::VoxelGridOptions o = GridOptions();
+    o.ray_clearing = false;
+    mapping::VoxelGrid g(o);
+    return g.InsertPoints(pts, cloud->origin_W, 0, 0.0).time_ms;
+  });
+  const std::vector<double> om_ep = repeat([&] {
+    mapping::OctoMapBaseline b(0.1, 10.0);
+    return b.UpdateEndpoints(pts);
+  });
   f.asv_ms = Median(asv);
   f.asv_esdf_ms = Median(esdf);
   f.octomap_ms = Median(om);
   f.speedup = f.octomap_ms / std::max(f.asv_ms, 1e-9);
   f.asv_endpoint_mpts = static_cast<double>(pts.size()) / (Median(asv_ep) * 1e3);
   f.octomap_endpoint_mpts = static_cast<double>(pts.size()) / (Median(om_ep) * 1e3);
-  // Distance queries at random points of the room on the mapped cloud.
+  // Distance queries at random points of the cloud's bounding box (with the camera).
   mapping::VoxelGridOptions o = GridOptions();
   o.update_distance_field = true;
   mapping::VoxelGrid g(o);
@@ -114,7 +139,12 @@ Result<MapBenchFigures> MeasureMap(int stride, int repetitions) {
   g.InsertPoints(pts, cloud->origin_W + Eigen::Vector3d(0.2, 0, 0), 2, 0.2);  // three viewpoints: obstacles
   RandomStream rng(42);
   std::vector<Eigen::Vector3d> q(4096);
-  for (auto& p : q) p = Eigen::Vector3d(rng.Uniform(0, 4), rng.Uniform(0, 4), rng.Uniform(0, 3));
+  Eigen::Vector3d lo = cloud->origin_W, hi = cloud->origin_W;
+  for (const auto& p : pts) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  for (auto& p : q) p = Eigen::Vector3d(rng.Uniform(lo.x(), hi.x()), rng.Uniform(lo.y(), hi.y()), rng.Uniform(lo.z(), hi.z()));
   constexpr int kQueries = 2'000'000;
   double sink = 0.0;
   const auto t0 = std::chrono::steady_clock::now();

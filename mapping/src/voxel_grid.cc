@@ -403,57 +403,142 @@ struct VoxelGrid::Impl {
     }
   }
 
-  // Amanatides-Woo 3D DDA over the cubes from the cube of a to the cube of b;
-  // calls f(index) for every cube crossed before the cube of b (b's cube excluded).
-  // Returns false when a or b is out of the index range.
+  // Amanatides-Woo 3D DDA from the cube of a towards the cube of b, in the ray
+  // parameter t in [0, 1] (a to b) held in 2^-40 fixed point (integer compares
+  // and adds in the loop). 2^-40 of a ray is far below a cube for any ray within
+  // the index range; only crossings that coincide to that precision can be
+  // ordered differently from exact arithmetic.
+  struct Dda {
+    Eigen::Vector3i start;           // cube of a
+    int step[3];                     // -1, 0, +1 per axis
+    std::int64_t t_next[3];          // t of the next face crossed on each axis
+    std::int64_t t_delta[3];         // t between faces on each axis
+    int n;                           // cubes to visit: the Manhattan distance from a's cube to b's
+    // Steps the axis with the smallest t_next (ties go to z, then y) and returns it.
+    int Next() {
+      const int a = t_next[0] < t_next[1] && t_next[0] < t_next[2] ? 0 : (t_next[1] < t_next[2] ? 1 : 2);
+      t_next[a] += t_delta[a];
+      return a;
+    }
+  };
+  // Returns false when a or b is out of the index range. Every step moves one
+  // axis one cube towards b, so b's cube would be the n-th step (not visited);
+  // an axis is stepped at most its own count of times before t passes 1, so t
+  // stays below 2^62.
+  bool MakeDda(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Dda* r) const {
+    Eigen::Vector3i cb;
+    if (!Index(a, &r->start) || !Index(b, &cb)) return false;
+    const Eigen::Vector3d d = b - a;
+    constexpr double kOne = 1099511627776.0;          // 2^40: t = 1
+    constexpr double kNever = 1152921504606846976.0;  // 2^60: an axis the ray does not cross
+    for (int i = 0; i < 3; ++i) {
+      double tm = kNever, td = kNever;
+      r->step[i] = 0;
+      if (d[i] > 0) {
+        r->step[i] = 1;
+        td = res / d[i] * kOne;
+        tm = ((r->start[i] + 1) * res - a[i]) / d[i] * kOne;
+      } else if (d[i] < 0) {
+        r->step[i] = -1;
+        td = -res / d[i] * kOne;
+        tm = (r->start[i] * res - a[i]) / d[i] * kOne;
+      }
+      r->t_next[i] = static_cast<std::int64_t>(std::clamp(tm, 0.0, kNever));
+      r->t_delta[i] = static_cast<std::int64_t>(std::clamp(td, 0.0, kNever));
+    }
+    r->n = (cb - r->start).cwiseAbs().sum();
+    return true;
+  }
+
+  // Calls f(x, y, z) for every cube crossed from the cube of a to the cube of b
+  // (b's cube excluded). Returns false when a or b is out of the index range.
   template <typename F>
   bool Traverse(const Eigen::Vector3d& a, const Eigen::Vector3d& b, F&& f) const {
-    Eigen::Vector3i ca, cb;
-    if (!Index(a, &ca) || !Index(b, &cb)) return false;
-    const Eigen::Vector3d d = b - a;
-    Eigen::Vector3i step;
-    Eigen::Vector3d t_max, t_delta;
-    for (int i = 0; i < 3; ++i) {
-      if (d[i] > 0) {
-        step[i] = 1;
-        t_delta[i] = res / d[i];
-        t_max[i] = ((ca[i] + 1) * res - a[i]) / d[i];
-      } else if (d[i] < 0) {
-        step[i] = -1;
-        t_delta[i] = -res / d[i];
-        t_max[i] = (ca[i] * res - a[i]) / d[i];
-      } else {
-        step[i] = 0;
-        t_delta[i] = std::numeric_limits<double>::infinity();
-        t_max[i] = std::numeric_limits<double>::infinity();
-      }
-    }
-    // Scalar state: this loop is the hot path of ray clearing.
-    int x = ca.x(), y = ca.y(), z = ca.z();
-    const int sx = step[0], sy = step[1], sz = step[2];
-    double tx = t_max[0], ty = t_max[1], tz = t_max[2];
-    const double dx = t_delta[0], dy = t_delta[1], dz = t_delta[2];
-    // Bounded by the Manhattan distance between the end cubes (guards against rounding).
-    int n = (cb - ca).cwiseAbs().sum();
-    while (n-- > 0 && (x != cb.x() || y != cb.y() || z != cb.z())) {
-      f(x, y, z);
-      if (tx < ty) {
-        if (tx < tz) {
-          x += sx;
-          tx += dx;
-        } else {
-          z += sz;
-          tz += dz;
-        }
-      } else if (ty < tz) {
-        y += sy;
-        ty += dy;
-      } else {
-        z += sz;
-        tz += dz;
-      }
+    Dda dda;
+    if (!MakeDda(a, b, &dda)) return false;
+    Eigen::Vector3i c = dda.start;
+    for (int n = dda.n; n > 0; --n) {
+      f(c.x(), c.y(), c.z());
+      const int a = dda.Next();
+      c[a] += dda.step[a];
     }
     return true;
+  }
+
+  // A direct-mapped cache from brick index to its cube array, for one
+  // InsertPoints call (cube arrays do not move while bricks are only added).
+  struct BrickCache {
+    static constexpr int kSlots = 64;
+    Eigen::Vector3i index[kSlots];
+    std::uint8_t* data[kSlots] = {};
+    static int SlotOf(int bx, int by, int bz) {
+      return static_cast<int>((static_cast<unsigned>(bx) * 73856093u ^ static_cast<unsigned>(by) * 19349663u ^
+                               static_cast<unsigned>(bz) * 83492791u) &
+                              (kSlots - 1));
+    }
+  };
+  std::uint8_t* CubeArray(BrickCache* cache, int bx, int by, int bz) {
+    const int s = BrickCache::SlotOf(bx, by, bz);
+    if (cache->data[s] && cache->index[s] == Eigen::Vector3i(bx, by, bz)) return cache->data[s];
+    cache->index[s] = Eigen::Vector3i(bx, by, bz);
+    cache->data[s] = GetBrick(cache->index[s])->data.get();
+    return cache->data[s];
+  }
+
+  // Free-space clearing along one ray (pass 3 of InsertPoints): every cube from
+  // the cube of a to the cube of b (excluded) gets the clearing rule, once per
+  // call. The position is kept as brick + local coordinates, so a step costs a
+  // few integer operations and a brick is looked up only when the ray leaves it.
+  // Cubes left free and observed carry no mark (clearing them again changes
+  // nothing); others are marked kRayMark and listed in `marked`.
+  void ClearRay(const Eigen::Vector3d& a, const Eigen::Vector3d& b, BrickCache* cache) {
+    Dda dda;
+    if (!MakeDda(a, b, &dda)) return;
+    constexpr std::uint8_t kRule = kStateMask | kObserved | kEndMark | kRayMark;
+    constexpr std::uint8_t kDone = static_cast<std::uint8_t>(CellState::kFree) | kObserved;
+    int bx = dda.start.x() >> kBrickBits, by = dda.start.y() >> kBrickBits, bz = dda.start.z() >> kBrickBits;
+    int lx = dda.start.x() & 7, ly = dda.start.y() & 7, lz = dda.start.z() & 7;  // in the brick
+    // Scalars, so that the loop runs in registers.
+    const int sx = dda.step[0], sy = dda.step[1], sz = dda.step[2];
+    std::int64_t tx = dda.t_next[0], ty = dda.t_next[1], tz = dda.t_next[2];
+    const std::int64_t dx = dda.t_delta[0], dy = dda.t_delta[1], dz = dda.t_delta[2];
+    std::uint8_t* data = CubeArray(cache, bx, by, bz);
+    // One axis steps per cube, and a brick is left only across the stepped axis
+    // (its local coordinate at -1 or 8; >> is arithmetic in C++20).
+    auto leave = [&](int* l, int* b) {
+      *b += *l >> kBrickBits;
+      *l &= 7;
+      data = CubeArray(cache, bx, by, bz);
+    };
+    for (int n = dda.n; n > 0; --n) {
+      const int li = lx | (ly << kBrickBits) | (lz << (2 * kBrickBits));
+      std::uint8_t* c = data + li;  // meta byte
+      if ((c[0] & kRule) != kDone && !(c[0] & (kEndMark | kRayMark))) {
+        ClearCrossed(CubeIn(data, li),
+                     Eigen::Vector3i(bx * kBrickSide + lx, by * kBrickSide + ly, bz * kBrickSide + lz));
+        if ((c[0] & kRule) != kDone) {
+          c[0] |= kRayMark;
+          marked.push_back(c);
+        }
+      }
+      // The smallest t steps (ties go to z, then y, as in Dda::Next). Branches,
+      // not masks: along a ray the choice repeats in predictable runs, and
+      // branch-free selection (measured) put all three t's on one dependency
+      // chain and ran at half the speed.
+      if (tx < ty && tx < tz) {
+        tx += dx;
+        lx += sx;
+        if (static_cast<unsigned>(lx) > 7u) leave(&lx, &bx);
+      } else if (ty < tz) {
+        ty += dy;
+        ly += sy;
+        if (static_cast<unsigned>(ly) > 7u) leave(&ly, &by);
+      } else {
+        tz += dz;
+        lz += sz;
+        if (static_cast<unsigned>(lz) > 7u) leave(&lz, &bz);
+      }
+    }
   }
 
   // Brings the nearest-obstacle offsets up to date after obstacle changes: a raise
@@ -662,27 +747,8 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
   }
   // Pass 3: one ray per end cube, each crossed cube cleared at most once per call.
   if (m.opt.ray_clearing) {
-    for (std::size_t k = 0; k < n_end; ++k) {
-      const Eigen::Vector3d end = points_W[m.marked_point[k]];
-      cache = nullptr;
-      int bx = 0, by = 0, bz = 0;
-      m.Traverse(origin_W, end, [&](int x, int y, int z) {
-        if (!cache || (x >> kBrickBits) != bx || (y >> kBrickBits) != by || (z >> kBrickBits) != bz) {
-          bx = x >> kBrickBits;
-          by = y >> kBrickBits;
-          bz = z >> kBrickBits;
-          cache = m.GetBrick(Eigen::Vector3i(bx, by, bz));
-        }
-        const int li = (x & 7) | ((y & 7) << kBrickBits) | ((z & 7) << (2 * kBrickBits));
-        std::uint8_t* c = cache->data.get() + li;  // meta byte
-        if (c[0] & (kEndMark | kRayMark)) return;
-        c[0] |= kRayMark;
-        m.marked.push_back(c);
-        if ((c[0] & kStateMask) != static_cast<std::uint8_t>(CellState::kFree) || !(c[0] & kObserved)) {
-          m.ClearCrossed(CubeIn(cache->data.get(), li), Eigen::Vector3i(x, y, z));
-        }
-      });
-    }
+    Impl::BrickCache bricks;
+    for (std::size_t k = 0; k < n_end; ++k) m.ClearRay(origin_W, points_W[m.marked_point[k]], &bricks);
   }
   for (std::uint8_t* c : m.marked) c[0] &= static_cast<std::uint8_t>(~(kEndMark | kRayMark));
   if (m.opt.update_distance_field) m.UpdateDistances();

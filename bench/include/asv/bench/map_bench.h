@@ -5,10 +5,12 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "asv/core/pose.h"
 #include "asv/core/status.h"
 
 namespace asv::bench {
@@ -22,8 +24,20 @@ struct DepthCloud {
 // (StereoRig::Default: 752 x 480, ~50 deg) in indoor-test1, camera at the
 // mission start (0.4, 0.4, 0.5) looking at yaw 45 deg (across the room), depth
 // by Scenario::Raycast; pixels with no hit within max_range_m are dropped.
-// stride 1: ~361k points; stride 4: ~22k.
+// stride 1: ~361k points; stride 4: ~22k. Rays are 1.5 to 5 m long.
 Result<DepthCloud> MakeIndoorDepthCloud(int stride, double max_range_m);
+
+// The same camera in plant-HH at (30, 14, 8) looking north (yaw 90 deg) at tank_a,
+// whose wall fills the image 8 to 9.5 m away: every ray is close to the 10 m range,
+// the long-ray case of the "rays to 10 m".
+Result<DepthCloud> MakePlantDepthCloud(int stride, double max_range_m);
+
+// scene "indoor" or "plant" (the two above).
+Result<DepthCloud> MakeBenchDepthCloud(const std::string& scene, int stride, double max_range_m);
+
+// Any scenario of the catalogue, camera of StereoRig::Default on body pose T_W_B.
+Result<DepthCloud> MakeDepthCloud(const std::string& scenario, const Transform& T_W_B, int stride,
+                                  double max_range_m);
 
 struct MapBenchFigures {
   std::size_t points = 0;
@@ -45,7 +59,8 @@ struct MapBenchFigures {
   int repetitions = 0;
 };
 
-// Runs each figure `repetitions` times on fresh maps and reports medians.
-Result<MapBenchFigures> MeasureMap(int stride, int repetitions);
+// Runs each figure `repetitions` times on fresh maps of the scene's cloud and
+// reports medians.
+Result<MapBenchFigures> MeasureMap(const std::string& scene, int stride, int repetitions);
 
 }  // namespace asv::bench
