@@ -26,6 +26,7 @@
 #include "asv/sim/oracle_perception.h"
 #include "asv/sim/sim_vehicle.h"
 #include "asv/vision/pose_source.h"
+#include "asv/vision/stereo_cloud.h"
 #include "closed_loop_report.h"
 
 namespace asv::app {
@@ -90,8 +91,9 @@ double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::d
 
 // Wall-clock seconds per stage of the loop (report.json stage_wall_s), for
 // profiling: render (main thread), vision_wait (main thread waiting for the
-// worker after rendering), vision_worker (VO and map insertion on the second
-// thread), oracle_map (oracle reveal and SetStates, distance field included),
+// worker after rendering), vision_worker (VO, mapping cloud and map insertion
+// on the second thread; vision_worker_cloud and vision_worker_insert are the
+// latter two's shares), oracle_map (oracle reveal and SetStates, distance field included),
 // monitor (path monitor and reactions after a map update), executive (user
 // module, task planner, plan supervisor tick incl. planning), sim (dynamics).
 struct StageSeconds {
@@ -230,6 +232,7 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   // floor (the plant) costs its halo above the ground only.
   gopt.distance_clip_min = sc.bounds.min;
   gopt.distance_clip_max = sc.bounds.max;
+  if (o.perception == "vision" && o.unknown_space) gopt.initial_state = mapping::CellState::kUnknown;
   mapping::VoxelGrid grid(gopt);
 
   // Vehicle.
@@ -258,9 +261,24 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
     if (!r.ok()) return r.status();
     renderer = std::move(*r);
   }
+  std::optional<vision::StereoCloudBuilder> cloud_builder;
+  if (o.perception == "vision" && o.stereo_cloud) cloud_builder.emplace(rig, vision::StereoCloudOptions{});
   {
     vision::VoPoseSourceOptions vo;
     vo.T_W_B_initial = T_start;
+    // The executive brakes and hovers on a degraded pose: the filter holds the
+    // last estimate instead of extrapolating the old velocity.
+    vo.hold_when_lost = true;
+    // The paper's indoor target lies 0.50 m from the east wall, and the body
+    // centre carries the camera: a disparity range to 192 px (f b / 192 =
+    // 0.46 m) keeps the wall in stereo range while the vehicle turns there to
+    // the target's yaw (128 px reaches only 0.69 m, and VO was lost there).
+    vo.odometry.stereo.max_disparity_px = 192.0;
+    vo.odometry.circular.max_disparity_px = 192.0;
+    // The missions fly at most 0.5 m/s and 0.5 rad/s (plan supervisor limits);
+    // a measurement beyond twice that since the last estimate is rejected.
+    vo.max_speed_mps = 1.0;
+    vo.max_rate_rad_s = 1.0;
     vision::MocapPoseSourceOptions mo;
     mo.seed = DeriveSeed(o.seed, "mocap");
     auto ps = vision::MakePoseSource(o.pose, rig, vo, mo);
@@ -310,6 +328,8 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   datasets::Trajectory traj_gt, traj_est;
   std::vector<Eigen::Vector3d> executed;
   std::vector<double> vo_ms;
+  std::int64_t vision_frame = 0;  // frames the vision worker processed (worker only)
+  std::vector<double> cloud_ms, insert_ms;  // vision worker: mapping cloud, map insertion (ms per frame)
   double min_clearance = std::numeric_limits<double>::infinity();
   std::int64_t frame = 0;
   std::optional<vision::PoseSourceInput> prev_frame;
@@ -358,9 +378,31 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
           vo = std::async(std::launch::async, [&] {
             const auto w0 = Clock::now();
             Result<vision::PoseEstimate> r = pose_source->Update(*prev_frame);
-            if (r.ok() && !r->points_W.empty()) {
-              grid.InsertPoints(r->points_W, r->camera_origin_W, r->t_ns, odometer);
+            // Only measured poses build the map: a degraded frame's points
+            // would be placed by a pose that is a hold, not a measurement.
+            if (r.ok() && !r->degraded) {
+              std::vector<Eigen::Vector3d> points = r->points_W;
+              // The mapping cloud at every second frame: at 0.3 m/s the camera
+              // moves 2 cm per frame and a cube counts a new inlier only every
+              // 5 cm of camera travel (the grid's hover guard), so the skipped
+              // frames would add few counts; it saves half the cloud's cost on
+              // the worker, whose period bounds the loop (acceptance 6).
+              if (cloud_builder && vision_frame % 2 == 0) {
+                auto cloud = cloud_builder->Compute(prev_frame->left, prev_frame->right);
+                if (cloud.ok()) {
+                  const Transform T_W_C = r->T_W_B * rig.T_B_C0;
+                  points.reserve(points.size() + cloud->points_C.size());
+                  for (const Eigen::Vector3d& p : cloud->points_C) points.push_back(T_W_C * p);
+                  cloud_ms.push_back(cloud->time_ms);
+                }
+              }
+              if (!points.empty()) {
+                const auto i0 = Clock::now();
+                grid.InsertPoints(points, r->camera_origin_W, r->t_ns, odometer);
+                insert_ms.push_back(1e3 * Seconds(i0, Clock::now()));
+              }
             }
+            ++vision_frame;
             worker_s = Seconds(w0, Clock::now());
             return r;
           });
@@ -381,7 +423,11 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
         if (prev_frame) {
           traj_gt.Add(NsToSeconds(prev_frame->t_ns), *prev_frame->T_W_B_true);
         }
-        if (est && est->ok()) est_vehicle.SetEstimate((*est)->T_W_B, *prev_frame->T_W_B_true);
+        // A degraded estimate (VO lost or re-initialised) is not fed to the
+        // vehicle: the correction of the last measured frame stays, so the
+        // vehicle brakes and hovers on its last good estimate (the plan
+        // supervisor's reaction below) instead of following a prediction.
+        if (est && est->ok() && !(*est)->degraded) est_vehicle.SetEstimate((*est)->T_W_B, *prev_frame->T_W_B_true);
         prev_frame = in;
       } else {
         if (capture) {
@@ -404,6 +450,7 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
           last_pose_mode = e.mode;
         }
         traj_est.Add(NsToSeconds(e.t_ns), e.T_W_B);
+        ps.SetPoseDegraded(t, e.degraded);
         if (!oracle && !renderer && !e.points_W.empty()) {
           grid.InsertPoints(e.points_W, e.camera_origin_W, e.t_ns, odometer);
         }
@@ -564,7 +611,11 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
     rec.status = "failed: " + (stop_reason.empty() ? std::string("mission not completed") : stop_reason);
   }
   rec.n_events = log.events().size();
+  double cloud_s = 0.0, insert_s = 0.0;
+  for (double ms : cloud_ms) cloud_s += ms / 1e3;
+  for (double ms : insert_ms) insert_s += ms / 1e3;
   rec.stage_wall_s = {{"render", stage.render},       {"vision_wait", stage.wait}, {"vision_worker", stage.worker},
+                      {"vision_worker_cloud", cloud_s}, {"vision_worker_insert", insert_s},
                       {"oracle_map", stage.map},      {"monitor", stage.monitor},  {"executive", stage.executive},
                       {"sim", stage.sim}};
   ASV_RETURN_IF_ERROR(WriteRunOutputs(staged->path(), sc, rec, log, traj_gt, traj_est, grid));

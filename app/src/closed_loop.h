@@ -39,6 +39,14 @@ struct ClosedLoopOptions {
   // With the oracle a renderer is created for them (default RenderOptions, the
   // run's render seed, no noise), so the images match a vision run's.
   std::vector<double> capture_times_s;
+  // Vision: the map also takes a block-matching cloud of every tracked frame
+  // (vision/stereo_cloud.h) besides the VO's inliers.
+  bool stereo_cloud = true;
+  // Vision: never-observed cubes start kUnknown (rays mark what the camera saw
+  // free), so the planner's unknown-cell cost keeps paths in observed space;
+  // false: the paper's initially free grid. The oracle's map is always
+  // initially free (it reveals the geometry within its horizon).
+  bool unknown_space = true;
   Status Validate() const;
 };
 

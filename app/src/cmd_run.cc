@@ -24,6 +24,8 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     double max_time_s = 0.0;
     bool quiet = false;
     std::vector<double> capture_s;
+    bool no_stereo_cloud = false;
+    bool unknown_space = true;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = root.add_subcommand("run", "Closed-loop mission in a scenario (default: indoor-test1, Inspect)");
@@ -36,6 +38,10 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--pose", args->pose, "vo or mocap");
   sub->add_option("--max-time", args->max_time_s, "simulated time limit, s (default from the mission)");
   sub->add_flag("--quiet", args->quiet, "no per-action lines or summary");
+  sub->add_flag("--no-stereo-cloud", args->no_stereo_cloud,
+                "vision: map the VO inliers only (no block-matching mapping cloud)");
+  sub->add_option("--unknown-space", args->unknown_space,
+                  "vision: never-observed cubes are unknown (the planner's unknown cost), true or false");
   sub->add_option("--capture-at", args->capture_s,
                   "simulated times (s, ascending, comma-separated): write the left camera frame of the first camera "
                   "tick at or after each to DIR/frames/left_<ms>.png")
@@ -52,6 +58,8 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     o.max_sim_time_s = args->max_time_s;
     o.print = !args->quiet;
     o.capture_times_s = args->capture_s;
+    o.stereo_cloud = !args->no_stereo_cloud;
+    o.unknown_space = args->unknown_space;
     if (!args->commands.empty()) {
       auto cmds = executive::LoadCommandScript(args->commands);
       if (!cmds.ok()) return ReportStatus("run", cmds.status());

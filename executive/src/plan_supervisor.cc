@@ -137,6 +137,12 @@ struct PlanSupervisor::Impl {
   std::deque<Micro> micros;
   bool micro_started = false;
   SimTimeNs micro_t0 = 0;
+  // Degraded pose (SetPoseDegraded): braking until pose_hold_brake_end, then
+  // hovering at hold_pose; the suspended micro-action stays at the front.
+  bool pose_degraded = false;
+  bool pose_hold = false;
+  SimTimeNs pose_hold_brake_end = 0;
+  bool pose_hold_hovering = false;
   std::optional<planning::QuinticTrajectory> traj;
   Path traj_path;  // the path of the running trajectory (monitor, drawing)
   Waypoint hold_pose;
@@ -595,7 +601,11 @@ struct PlanSupervisor::Impl {
         return;
       }
       log->Emit(t, "replan_failed").Add("reason", rp.status().message());
-      r = planning::Reaction::kEscape;
+      // Beyond T_e there is time to stop (v^2 / 2a is centimetres at these
+      // speeds) and plan again from rest on the map as it is now; an escape
+      // (a random retreat target, section 1.2) is for the band between T_b and
+      // T_e, and would fly into space the map may not have seen.
+      r = d.ttc_s > opt.escape_time_s ? planning::Reaction::kBrake : planning::Reaction::kEscape;
     }
     if (r == planning::Reaction::kEscape) {
       map.Refresh();
@@ -659,6 +669,108 @@ struct PlanSupervisor::Impl {
     StartMicro(t);
   }
 
+  // Whether the front micro-action is one a degraded pose suspends: flights
+  // in free-flight or approach mode (trajectories, holds between them);
+  // contact primitives and the docked / sliding modes are left alone.
+  bool SuspendsOnDegradedPose() const {
+    const ControlMode mode = State().mode;
+    if (mode == ControlMode::kLanded || mode == ControlMode::kDocked || mode == ControlMode::kSlide ||
+        mode == ControlMode::kTeleop) {
+      return false;
+    }
+    return micros.empty() || micros.front().kind != Micro::kPrimitive;
+  }
+
+  void OnPoseDegraded(SimTimeNs t) {
+    if (teleop || !SuspendsOnDegradedPose()) {
+      log->Emit(t, "pose_degraded").Add("reaction", std::string("none (") + std::string(ControlModeName(State().mode)) + ")");
+      return;
+    }
+    pose_hold = true;
+    pose_hold_hovering = false;
+    const double v = have_ref ? last_ref.v_W.norm() : State().v_W.norm();
+    // The brake controller stops within v / a_brake (1.5 m/s^2, sim) plus half
+    // a second, as the path monitor's brake.
+    pose_hold_brake_end = t + SecondsToNs(v / 1.5 + 0.5);
+    const bool moving = v > 1e-3;
+    if (moving) SwitchMode(t, ControlMode::kBrake);
+    log->Emit(t, "pose_degraded")
+        .Add("reaction", std::string(moving ? "brake_and_hover" : "hover"))
+        .Add("speed_mps", v)
+        .Add("micro", micros.empty() ? std::string("none") : micros.front().name);
+    if (moving) ++stats.n_brake;
+    hold_pose = Pose();
+    if (!moving) pose_hold_brake_end = t;
+  }
+
+  void StepPoseHold(SimTimeNs t) {
+    if (!pose_hold_hovering && t >= pose_hold_brake_end) {
+      // Hover where the vehicle stopped (the estimate it was last given).
+      hold_pose = Pose();
+      SwitchMode(t, ControlMode::kHover);
+      pose_hold_hovering = true;
+    }
+    SendHold(t, 0.0);
+    last_ref.v_W.setZero();
+    last_ref.a_W.setZero();
+  }
+
+  void OnPoseRecovered(SimTimeNs t) {
+    if (!pose_hold) return;
+    pose_hold = false;
+    // Resume from where the vehicle is now (its estimate), at rest.
+    hold_pose = Pose();
+    last_ref = Reference{};
+    last_ref.p_W = hold_pose.p;
+    last_ref.yaw_rad = hold_pose.yaw_rad;
+    have_ref = true;
+    SwitchMode(t, ControlMode::kHover);
+    std::string reaction = "hover";
+    if (action && !micros.empty() && micro_started) {
+      Micro& m = micros.front();
+      if (m.kind == Micro::kTrajectory && m.monitored && m.has_goal) {
+        // Plan again on the current map: the map grew while the pose was
+        // degraded only from frames before the loss, but the vehicle is not
+        // where the old path put it.
+        // An interrupted escape is dropped: the plan to the goal queued after
+        // it starts from here.
+        const Waypoint goal = m.goal;
+        const bool cautious = m.cautious;
+        const bool escape = m.name == "escape" && micros.size() > 1 && micros[1].kind == Micro::kPlanTo;
+        if (escape) {
+          micros.pop_front();
+        } else {
+          micros.front() = PlanTo(goal, cautious);
+        }
+        ++stats.nr;
+        in_reaction = true;
+        reaction = "replan";
+      } else if (m.kind == Micro::kTrajectory && traj) {
+        // Fly the waypoints not reached yet (knots after the current segment).
+        const double te = NsToSeconds(t - micro_t0);
+        const auto& knots = traj->Knots();
+        const size_t next = static_cast<size_t>(traj->SegmentAt(te)) + 1;
+        size_t from = 0;
+        if (next < knots.size()) {
+          for (size_t i = 0; i < m.points.size(); ++i) {
+            if ((m.points[i] - knots[next]).norm() < 1e-6) {
+              from = i;
+              break;
+            }
+          }
+        }
+        m.points.erase(m.points.begin(), m.points.begin() + static_cast<long>(from));
+        m.yaws.erase(m.yaws.begin(), m.yaws.begin() + static_cast<long>(from));
+        reaction = "resume";
+      } else {
+        reaction = "resume";
+      }
+      micro_started = false;
+      traj.reset();
+    }
+    log->Emit(t, "pose_recovered").Add("reaction", reaction);
+  }
+
   std::optional<MacroResult> Step(SimTimeNs t) {
     if (teleop) {
       const VehicleState s = State();
@@ -682,6 +794,10 @@ struct PlanSupervisor::Impl {
       last_ref = r;
       last_ref.v_W.setZero();
       have_ref = true;
+      return std::nullopt;
+    }
+    if (pose_hold) {
+      StepPoseHold(t);
       return std::nullopt;
     }
     if (pending_result) {
@@ -839,8 +955,23 @@ void PlanSupervisor::SetSpeedLimits(double vmin, double vmax) {
 }
 
 void PlanSupervisor::OnMapUpdated(SimTimeNs t) {
-  if (!impl_->teleop) impl_->Monitor(t);
+  if (!impl_->teleop && !impl_->pose_hold) impl_->Monitor(t);
 }
+
+void PlanSupervisor::SetPoseDegraded(SimTimeNs t, bool degraded) {
+  Impl& d = *impl_;
+  if (degraded == d.pose_degraded) return;
+  d.pose_degraded = degraded;
+  if (degraded) {
+    d.OnPoseDegraded(t);
+  } else if (d.pose_hold) {
+    d.OnPoseRecovered(t);
+  } else {
+    d.log->Emit(t, "pose_recovered").Add("reaction", std::string("none"));
+  }
+}
+
+bool PlanSupervisor::pose_degraded() const { return impl_->pose_degraded; }
 
 std::optional<MacroResult> PlanSupervisor::Step(SimTimeNs t) { return impl_->Step(t); }
 

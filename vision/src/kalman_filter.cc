@@ -79,6 +79,27 @@ void PoseKalmanFilter::Predict(double dt) {
   P_ = 0.5 * (P_ + P_.transpose());
 }
 
+void PoseKalmanFilter::HoldStill(double dt) {
+  ASV_CHECK(initialised_, "PoseKalmanFilter::HoldStill before Reset");
+  ASV_CHECK(dt >= 0.0 && std::isfinite(dt), "PoseKalmanFilter::HoldStill: dt must be finite and >= 0");
+  const auto sq = [](double x) { return x * x; };
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const double qa = sq(options_.accel_noise_m_s2), qw = sq(options_.angular_accel_noise_rad_s2);
+  const double dt3 = dt * dt * dt;
+  const Eigen::Matrix3d P_pos = P_.block<3, 3>(0, 0) + I * (sq(v_.norm() * dt) + qa * dt3 / 3.0);
+  const Eigen::Matrix3d P_rot = P_.block<3, 3>(6, 6) + I * (sq(w_.norm() * dt) + qw * dt3 / 3.0);
+  const Eigen::Matrix3d P_pr = P_.block<3, 3>(0, 6);
+  v_.setZero();
+  w_.setZero();
+  P_.setZero();
+  P_.block<3, 3>(0, 0) = P_pos;
+  P_.block<3, 3>(6, 6) = P_rot;
+  P_.block<3, 3>(0, 6) = P_pr;
+  P_.block<3, 3>(6, 0) = P_pr.transpose();
+  P_.block<3, 3>(3, 3) = I * sq(options_.initial_velocity_sigma_m_s);
+  P_.block<3, 3>(9, 9) = I * sq(options_.initial_rate_sigma_rad_s);
+}
+
 double PoseKalmanFilter::Update(const Transform& T_W_B_measured, const Eigen::Matrix<double, 6, 6>& cov) {
   ASV_CHECK(initialised_, "PoseKalmanFilter::Update before Reset");
   const Eigen::Matrix3d R = q_.toRotationMatrix();

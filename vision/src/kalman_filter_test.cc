@@ -82,5 +82,30 @@ TEST(PoseKalmanFilter, TracksConstantVelocityAndTurnRate) {
   EXPECT_NEAR(WrapAngle(YawOf(f.Pose()) - yaw_before), yaw_rate * 1.0, 2e-3);
 }
 
+TEST(PoseKalmanFilter, HoldStillKeepsThePoseStopsTheMotionAndGrowsThePoseCovariance) {
+  PoseKalmanFilter f(KalmanFilterOptions{});
+  const Eigen::Vector3d v(0.3, 0.0, 0.0);
+  const double dt = 1.0 / 15.0;
+  f.Reset(Transform::Identity());
+  for (int k = 1; k <= 60; ++k) {
+    f.Predict(dt);
+    f.Update(PoseFromYaw(v * k * dt, 0.0), MeasCov(1e-3, 2e-3));
+  }
+  ASSERT_GT(f.velocity().norm(), 0.25);
+  const Transform before = f.Pose();
+  const double var_before = f.covariance().block<3, 3>(0, 0).trace();
+  for (int i = 0; i < 15; ++i) f.HoldStill(dt);
+  // No constant-velocity motion: the pose is the last estimate, exactly.
+  EXPECT_LT((f.Pose().translation() - before.translation()).norm(), 1e-12);
+  EXPECT_LT(f.velocity().norm(), 1e-12);
+  // The first held frame adds (|v| dt)^2 = (0.02 m)^2 per axis, the others the
+  // process noise only: the trace grows by at least 3 * 0.02^2.
+  const double var_after = f.covariance().block<3, 3>(0, 0).trace();
+  EXPECT_GT(var_after, var_before + 3 * 0.02 * 0.02 * 0.9);
+  // A measurement afterwards is taken normally.
+  f.Update(PoseFromYaw(before.translation() + Eigen::Vector3d(0.01, 0, 0), 0.0), MeasCov(1e-3, 2e-3));
+  EXPECT_GT(f.position().x(), before.translation().x());
+}
+
 }  // namespace
 }  // namespace asv::vision

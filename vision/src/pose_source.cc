@@ -19,6 +19,9 @@ Status VoPoseSourceOptions::Validate() const {
   ASV_RETURN_IF_ERROR(odometry.Validate());
   ASV_RETURN_IF_ERROR(filter.Validate());
   if (!IsValidTransform(T_W_B_initial)) return Status::InvalidInput("vo: T_W_B_initial is not a rigid transform");
+  if (!(max_speed_mps >= 0) || !(max_rate_rad_s >= 0) || !(gate_margin_m >= 0) || !(gate_margin_rad >= 0)) {
+    return Status::InvalidInput("vo: motion gate limits must be >= 0");
+  }
   if (!(min_rotation_var_rad2 >= 0) || !(min_translation_var_m2 >= 0)) {
     return Status::InvalidInput("vo: covariance floors must be >= 0");
   }
@@ -36,11 +39,14 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
     return Status::InvalidInput(fmt::format("vo: frame time {} ns before the previous {} ns", in.t_ns, last_t_ns_));
   }
   const bool first = !started_;
+  const double dt_s = first ? 0.0 : NsToSeconds(in.t_ns - last_t_ns_);
+  // The filter before this frame's prediction, for hold_when_lost.
+  const PoseKalmanFilter before_predict = filter_;
   if (first) {
     filter_.Reset(options_.T_W_B_initial);
     started_ = true;
   } else {
-    filter_.Predict(NsToSeconds(in.t_ns - last_t_ns_));
+    filter_.Predict(dt_s);
   }
   last_t_ns_ = in.t_ns;
 
@@ -72,12 +78,32 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
       // The first usable frame: the pose is the filter's (the initial pose, or a
       // prediction when earlier frames were unusable).
       out.degraded = !first;
+      if (!first && options_.hold_when_lost) {
+        filter_ = before_predict;
+        filter_.HoldStill(dt_s);
+      }
       break;
     case OdometryMode::kTracked:
     case OdometryMode::kRelocalised: {
       ASV_CHECK(T_W_Ckf_.has_value(), "vo: a tracked frame without a keyframe pose");
       const Transform T_W_C = *T_W_Ckf_ * step.egomotion.T_C_Cref.inverse();
       const Transform T_W_B_meas = T_W_C * T_B_C.inverse();
+      if (!first && options_.max_speed_mps > 0) {
+        const Transform T_prev = before_predict.Pose();
+        const double moved_m = (T_W_B_meas.translation() - T_prev.translation()).norm();
+        const double turned_rad = RotationAngle(T_prev.inverse() * T_W_B_meas);
+        if (moved_m > options_.max_speed_mps * dt_s + options_.gate_margin_m ||
+            turned_rad > options_.max_rate_rad_s * dt_s + options_.gate_margin_rad) {
+          out.mode = "rejected";
+          out.degraded = true;
+          ++vo_failures_;
+          if (options_.hold_when_lost) {
+            filter_ = before_predict;
+            filter_.HoldStill(dt_s);
+          }
+          break;
+        }
+      }
       Matrix6d cov = CameraMotionCovarianceToBody(step.egomotion.covariance, T_B_C);
       cov.diagonal().head<3>().array() += options_.min_rotation_var_rad2;
       cov.diagonal().tail<3>().array() += options_.min_translation_var_m2;
@@ -96,6 +122,10 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
     case OdometryMode::kLost:
       out.degraded = true;
       ++vo_failures_;
+      if (!first && options_.hold_when_lost) {
+        filter_ = before_predict;
+        filter_.HoldStill(dt_s);
+      }
       break;
   }
   const Transform T_W_B = filter_.Pose();

@@ -2,6 +2,7 @@
 // (exact homographies from a known rig and trajectory), and the mocap noise.
 #include "asv/vision/pose_source.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -106,6 +107,38 @@ TEST(VoPoseSource, TracksASyntheticPlaneAndFlagsBlankFramesAsDegraded) {
   }
   EXPECT_EQ(degraded, 5);
   EXPECT_EQ(vo.vo_failures(), 5);
+}
+
+TEST(VoPoseSource, HoldWhenLostKeepsTheLastEstimateThroughAGapAndRecoversAfterIt) {
+  const StereoRig rig = StereoRig::Default();
+  const cv::Mat tex = MakeTexture(3);
+  VoPoseSourceOptions o;
+  o.hold_when_lost = true;
+  VoPoseSource vo(rig, o);
+  const double dt = 1.0 / 15.0;
+  Transform last_good = Transform::Identity();
+  double worst_after = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    const double t = k * dt;
+    const bool blank = k >= 15 && k < 20;
+    auto est = vo.Update(MakeInput(tex, rig, t, blank));
+    ASSERT_TRUE(est.ok()) << est.status().message();
+    if (blank) {
+      ASSERT_TRUE(est->degraded);
+      // No constant-velocity extrapolation: the pose is the last good one.
+      EXPECT_LT((est->T_W_B.translation() - last_good.translation()).norm(), 1e-9) << k;
+      EXPECT_LT(RotationAngle(est->T_W_B.inverse() * last_good), 1e-9) << k;
+      continue;
+    }
+    EXPECT_FALSE(est->degraded) << k << " " << est->mode;
+    last_good = est->T_W_B;
+    // After the gap the measurement against the keyframe is absolute, so the
+    // estimate is back on the truth (the vehicle moved 0.07 m during the gap);
+    // 1 cm as in the test above, from the second frame after the gap on (the
+    // first one is pulled back from the held pose by the filter's gain).
+    if (k >= 21) worst_after = std::max(worst_after, (est->T_W_B.translation() - TruePose(t).translation()).norm());
+  }
+  EXPECT_LT(worst_after, 0.01);
 }
 
 TEST(MocapPoseSource, NoiseHasTheConfiguredStatisticsAndRepeatsWithTheSeed) {

@@ -45,6 +45,14 @@ class PoseKalmanFilter {
   // Constant-velocity prediction over dt seconds (dt >= 0).
   void Predict(double dt_s);
 
+  // A frame without a measurement while the vehicle is brought to a hover
+  // (issue 7: a degraded pose must not be integrated into motion): the pose
+  // stays at the current estimate; velocity and rate become zero with their
+  // initial uncertainties; the pose covariance grows by the motion the old
+  // velocity would have made over dt (|v| dt, |w| dt, per axis) plus the
+  // process noise. dt >= 0, seconds.
+  void HoldStill(double dt_s);
+
   // Pose measurement with covariance `cov` of a right perturbation
   // [rotation (rad); translation (m)] in body axes. Returns the normalised
   // innovation squared (chi-square with 6 dof when the filter is consistent).

@@ -61,7 +61,7 @@ struct PoseEstimate {
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
   // True when this pose is a prediction without a measurement (VO failed).
   bool degraded = false;
-  std::string mode;  // "initialised", "tracked", "relocalised", "lost", "mocap"
+  std::string mode;  // "initialised", "tracked", "relocalised", "lost", "rejected", "mocap"
   // Inlier points triangulated at this frame, world frame (metres), and the
   // camera origin they were seen from (mapping's insert takes both).
   std::vector<Eigen::Vector3d> points_W;
@@ -89,6 +89,28 @@ struct VoPoseSourceOptions {
   // unmodelled errors (rectification, rolling shutter), rad^2 and m^2.
   double min_rotation_var_rad2 = 1e-8;
   double min_translation_var_m2 = 1e-7;
+  // Frames without a measurement (lost, or re-initialised after a loss): false
+  // extrapolates the constant-velocity model (replay of a recorded flight,
+  // where nothing reacts to the loss); true holds the pose at the last
+  // estimate and stops the filter's motion (PoseKalmanFilter::HoldStill), for
+  // the closed loop, whose executive brakes and hovers on a degraded pose
+  // (issue 7): integrating the old velocity there only drifts away from where
+  // the vehicle stopped, and a keyframe re-initialised during the loss would
+  // be anchored at the drifted pose.
+  bool hold_when_lost = false;
+  // Motion gate (0: off): a tracked or relocalised measurement that puts the
+  // body farther from the last estimate than max_speed_mps * dt +
+  // gate_margin_m, or turned by more than max_rate_rad_s * dt +
+  // gate_margin_rad, is rejected (mode "rejected", degraded, as a lost frame).
+  // For a vehicle whose speed is bounded (the closed loop's 0.5 m/s missions):
+  // a consistent wrong solution on a repeated texture, or a keyframe pair
+  // related wrongly after a re-initialisation, would otherwise be fused and
+  // followed (indoor-test2 seed 2: three frames of +0.16 m each while the
+  // vehicle hovered). Replay leaves it off (recorded motion may be faster).
+  double max_speed_mps = 0.0;
+  double max_rate_rad_s = 0.0;
+  double gate_margin_m = 0.05;
+  double gate_margin_rad = 0.05;
 
   Status Validate() const;
 };

@@ -1,0 +1,78 @@
+// A mapping cloud from block matching on the rectified pair at reduced
+// resolution (issue 7, acceptance 1: the closed loop's obstacle map). The VO's
+// inlier points (100-300 per frame, paper sec. 1.3) are too sparse to hold an
+// obstacle's faces before the vehicle is close to them; this cloud samples the
+// whole disparity image on a grid, so every textured surface in view gets
+// points at every frame. It feeds the same inlier-count grid with the same
+// camera origin (an obstacle cube still needs inliers from distinct camera
+// positions), so its noise is filtered the way the paper's map filters the VO's.
+//
+// Method: both images are reduced by `downsample` (area averaging), OpenCV's
+// StereoBM (SAD block matching on rectified rows, with the prefilter, texture
+// threshold, uniqueness ratio and speckle filter) gives a disparity per pixel,
+// and every `grid_step_px`-th pixel with a valid disparity is triangulated with
+// the full-resolution pinhole model (triangulation.h) after scaling the pixel
+// and the disparity back. Cost at 752 x 480, downsample 2, 64 disparities:
+// about 3 ms on this machine (bench/RESULTS.md, closed-loop section).
+//
+// Frames: points in the rectified left camera C (x right, y down, z forward),
+// metres. Not thread-safe: one builder per thread (it keeps its matcher and
+// buffers between calls).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include "asv/core/camera.h"
+#include "asv/core/status.h"
+
+namespace asv::vision {
+
+struct StereoCloudOptions {
+  // Image reduction factor (1: full resolution). At 2 the rig's f * b of
+  // 88.7 px m becomes 44.3 px m: a 0.25 px disparity error is 5 cm at 3 m.
+  int downsample = 2;
+  // Disparities searched at the reduced resolution, [0, num_disparities):
+  // a multiple of 16. 64 at downsample 2 sees down to 44.3 / 64 = 0.69 m.
+  int num_disparities = 64;
+  int block_size = 9;          // odd, >= 5; SAD window at the reduced resolution
+  int texture_threshold = 10;  // StereoBM: minimum summed prefiltered gradient
+  int uniqueness_ratio = 15;   // StereoBM: best SAD this % below the second best
+  int speckle_window = 60;     // StereoBM: regions below this many pixels are dropped
+  int speckle_range_px = 1;    // ... when their disparity varies by at most this
+  // Sampling of the disparity image (reduced pixels): one point per cell.
+  int grid_step_px = 3;
+  // Points outside [min_range_m, max_range_m] of depth are dropped: far points
+  // carry more depth error (z^2 / (f b) per pixel) than a 0.10 m cube.
+  double min_range_m = 0.3;
+  double max_range_m = 4.0;
+
+  Status Validate() const;
+};
+
+struct StereoCloud {
+  std::vector<Eigen::Vector3d> points_C;
+  int valid_pixels = 0;  // reduced pixels with a valid disparity
+  double time_ms = 0.0;
+};
+
+class StereoCloudBuilder {
+ public:
+  // Precondition: rig.Validate() and options.Validate() are ok.
+  StereoCloudBuilder(const StereoRig& rig, const StereoCloudOptions& options);
+  ~StereoCloudBuilder();
+  StereoCloudBuilder(StereoCloudBuilder&&) noexcept;
+  StereoCloudBuilder& operator=(StereoCloudBuilder&&) noexcept;
+
+  // left, right: rectified CV_8UC1 of the rig's size. InvalidInput otherwise.
+  Result<StereoCloud> Compute(const cv::Mat& left, const cv::Mat& right);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace asv::vision

@@ -1,0 +1,101 @@
+// Mapping cloud from reduced-resolution block matching (see stereo_cloud.h).
+#include "asv/vision/stereo_cloud.h"
+
+#include <chrono>
+
+#include <fmt/format.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "asv/core/check.h"
+
+namespace asv::vision {
+
+Status StereoCloudOptions::Validate() const {
+  if (downsample < 1 || downsample > 8) return Status::InvalidInput("stereo cloud: downsample must be in [1, 8]");
+  if (num_disparities < 16 || num_disparities % 16 != 0) {
+    return Status::InvalidInput("stereo cloud: num_disparities must be a positive multiple of 16");
+  }
+  if (block_size < 5 || block_size % 2 == 0 || block_size > 255) {
+    return Status::InvalidInput("stereo cloud: block_size must be odd and in [5, 255]");
+  }
+  if (texture_threshold < 0 || uniqueness_ratio < 0 || speckle_window < 0 || speckle_range_px < 0) {
+    return Status::InvalidInput("stereo cloud: StereoBM thresholds must be >= 0");
+  }
+  if (grid_step_px < 1) return Status::InvalidInput("stereo cloud: grid_step_px must be >= 1");
+  if (!(min_range_m > 0) || !(max_range_m > min_range_m)) {
+    return Status::InvalidInput("stereo cloud: need 0 < min_range_m < max_range_m");
+  }
+  return Status::Ok();
+}
+
+struct StereoCloudBuilder::Impl {
+  StereoRig rig;
+  StereoCloudOptions opt;
+  cv::Ptr<cv::StereoBM> bm;
+  cv::Mat small_left, small_right, disparity;  // reused buffers
+};
+
+StereoCloudBuilder::StereoCloudBuilder(const StereoRig& rig, const StereoCloudOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  ASV_CHECK(rig.Validate().ok(), rig.Validate().message());
+  ASV_CHECK(options.Validate().ok(), options.Validate().message());
+  impl_->rig = rig;
+  impl_->opt = options;
+  impl_->bm = cv::StereoBM::create(options.num_disparities, options.block_size);
+  impl_->bm->setMinDisparity(0);
+  impl_->bm->setTextureThreshold(options.texture_threshold);
+  impl_->bm->setUniquenessRatio(options.uniqueness_ratio);
+  impl_->bm->setSpeckleWindowSize(options.speckle_window);
+  // StereoBM filters speckles on its 16x fixed-point disparities.
+  impl_->bm->setSpeckleRange(16 * options.speckle_range_px);
+}
+
+StereoCloudBuilder::~StereoCloudBuilder() = default;
+StereoCloudBuilder::StereoCloudBuilder(StereoCloudBuilder&&) noexcept = default;
+StereoCloudBuilder& StereoCloudBuilder::operator=(StereoCloudBuilder&&) noexcept = default;
+
+Result<StereoCloud> StereoCloudBuilder::Compute(const cv::Mat& left, const cv::Mat& right) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Impl& d = *impl_;
+  const PinholeCamera& cam = d.rig.camera;
+  for (const cv::Mat* m : {&left, &right}) {
+    if (m->type() != CV_8UC1 || m->cols != cam.width || m->rows != cam.height) {
+      return Status::InvalidInput(fmt::format("stereo cloud: expected a {}x{} CV_8UC1 image, got {}x{} type {}",
+                                              cam.width, cam.height, m->cols, m->rows, m->type()));
+    }
+  }
+  const int s = d.opt.downsample;
+  if (s > 1) {
+    cv::resize(left, d.small_left, cv::Size(cam.width / s, cam.height / s), 0, 0, cv::INTER_AREA);
+    cv::resize(right, d.small_right, cv::Size(cam.width / s, cam.height / s), 0, 0, cv::INTER_AREA);
+  } else {
+    d.small_left = left;
+    d.small_right = right;
+  }
+  d.bm->compute(d.small_left, d.small_right, d.disparity);  // CV_16S, 4 fractional bits
+
+  StereoCloud out;
+  const double fb = cam.fx * d.rig.baseline_m;  // px m at full resolution
+  // Reduced pixel u' covers full pixels [s u', s u' + s): its centre is
+  // s u' + (s - 1) / 2; a reduced disparity d' is s d' full pixels.
+  const double half = 0.5 * (s - 1);
+  const int step = d.opt.grid_step_px;
+  for (int v = 0; v < d.disparity.rows; ++v) {
+    const std::int16_t* row = d.disparity.ptr<std::int16_t>(v);
+    for (int u = 0; u < d.disparity.cols; ++u) {
+      if (row[u] <= 0) continue;
+      ++out.valid_pixels;
+      if (v % step != 0 || u % step != 0) continue;
+      const double disp = s * row[u] / 16.0;
+      const double z = fb / disp;
+      if (z < d.opt.min_range_m || z > d.opt.max_range_m) continue;
+      const double uf = s * u + half, vf = s * v + half;
+      out.points_C.emplace_back((uf - cam.cx) * z / cam.fx, (vf - cam.cy) * z / cam.fy, z);
+    }
+  }
+  out.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace asv::vision
