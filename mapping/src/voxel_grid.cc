@@ -56,14 +56,15 @@ namespace {
 constexpr int kBrickBits = 3;
 constexpr int kBrickSide = 1 << kBrickBits;          // 8 cubes
 constexpr int kBrickCubes = kBrickSide * kBrickSide * kBrickSide;  // 512
-constexpr int kCubeBytes = 12;
-constexpr int kRestBytes = kCubeBytes - 1;
+constexpr int kRestBytes = 11;  // per cube in a brick's rest array (the meta byte is apart)
 constexpr std::int64_t kIndexLimit = std::int64_t{1} << 23;  // cube index range [-2^23, 2^23)
 constexpr std::int32_t kBrickBias = 1 << 20;
 
-// Cube layout (12 bytes in the brick's cube array: the 512 meta bytes first, so
-// that ray casting, which reads and marks only them, walks 512 bytes per brick;
-// then 11 bytes per cube):
+// Cube layout (12 bytes: a meta byte in the brick's meta array, which ray casting
+// reads and marks alone, and 11 bytes in its rest array, which exists only once
+// a cube of the brick holds inliers or was set by SetState: bricks that rays only
+// crossed, most of a map's observed free space, cost 1 byte per cube plus the
+// distance site):
 //   meta     bits 0-2 state, bit 3 observed, bit 4 end mark, bit 5 ray mark, bit 6 has camera
 //   rest[0]      inliers (saturating at 255)
 //   rest[1..4]   last camera position: 3 x 10-bit signed offsets from the cube centre (biased by 512)
@@ -80,12 +81,12 @@ constexpr std::uint8_t kHasCam = 0x40;
 constexpr std::int8_t kNoSite = -128;
 constexpr std::uint32_t kMax24 = (1u << 24) - 1;
 
-// A cube in a brick's array: its meta byte and its other 11 bytes.
+// A cube of a brick: its meta byte and its other 11 bytes (null while the brick
+// has no rest array: inliers, camera, time and odometer all read 0).
 struct Cube {
   std::uint8_t* m;
   std::uint8_t* r;
 };
-inline Cube CubeIn(std::uint8_t* data, int li) { return {data + li, data + kBrickCubes + li * kRestBytes}; }
 
 inline CellState StateOf(const std::uint8_t* meta) { return static_cast<CellState>(meta[0] & kStateMask); }
 inline void PutState(std::uint8_t* c, CellState s) {
@@ -110,11 +111,17 @@ inline void ClearSite(std::int8_t* s) { s[0] = kNoSite; }
 
 struct Brick {
   Eigen::Vector3i index;  // brick index: cube index >> 3
-  // kBrickCubes x kCubeBytes; null for a brick of the distance halo that holds
+  // kBrickCubes meta bytes; null for a brick of the distance halo that holds
   // no observed cube (its cubes read as the initial state).
   std::unique_ptr<std::uint8_t[]> data;
+  // kBrickCubes x kRestBytes; null until a cube of the brick needs them.
+  std::unique_ptr<std::uint8_t[]> rest;
   std::int8_t site[kBrickCubes * 3];  // nearest-obstacle offsets, 3 per cube
 };
+
+inline Cube CubeIn(const Brick& b, int li) {
+  return {b.data.get() + li, b.rest ? b.rest.get() + li * kRestBytes : nullptr};
+}
 
 inline int LocalIndex(const Eigen::Vector3i& ci) {
   return (ci.x() & (kBrickSide - 1)) | ((ci.y() & (kBrickSide - 1)) << kBrickBits) |
@@ -156,8 +163,9 @@ struct VoxelGrid::Impl {
   // Sites are propagated only into cubes within [clip_lo, clip_hi] (distance_clip).
   Eigen::Vector3i clip_lo, clip_hi;
   std::vector<std::unique_ptr<Brick>> bricks;
-  std::size_t data_bricks = 0;       // bricks with a cube array
-  std::vector<std::uint8_t> proto;   // a fresh brick's cube array (initial state)
+  std::size_t data_bricks = 0;       // bricks with a meta array
+  std::size_t rest_bricks = 0;       // bricks with a rest array
+  std::vector<std::uint8_t> proto;   // a fresh brick's meta array (initial state)
   // Open-addressing hash (linear probing) from packed brick key to index in bricks.
   std::vector<std::uint64_t> keys;
   std::vector<std::uint32_t> vals;
@@ -202,8 +210,7 @@ struct VoxelGrid::Impl {
     max_d2 = max_d_cubes * max_d_cubes;
     keys.assign(64, kEmpty);
     vals.assign(64, 0);
-    proto.assign(kBrickCubes * kCubeBytes, 0);
-    for (int i = 0; i < kBrickCubes; ++i) proto[i] = static_cast<std::uint8_t>(opt.initial_state);  // meta bytes
+    proto.assign(kBrickCubes, static_cast<std::uint8_t>(opt.initial_state));
     constexpr int lim = static_cast<int>(kIndexLimit);
     clip_lo = Eigen::Vector3i::Constant(-lim);
     clip_hi = Eigen::Vector3i::Constant(lim - 1);
@@ -262,15 +269,24 @@ struct VoxelGrid::Impl {
     return i;
   }
   Brick* GetSiteBrick(const Eigen::Vector3i& b) { return bricks[GetSiteBrickIndex(b)].get(); }
-  // The brick b with its cube array, allocated when missing.
+  // The brick b with its meta array, allocated when missing.
   Brick* GetBrick(const Eigen::Vector3i& b) {
     Brick* brick = GetSiteBrick(b);
     if (!brick->data) {
-      brick->data.reset(new std::uint8_t[kBrickCubes * kCubeBytes]);
+      brick->data.reset(new std::uint8_t[kBrickCubes]);
       std::memcpy(brick->data.get(), proto.data(), proto.size());
       ++data_bricks;
     }
     return brick;
+  }
+  // The rest bytes of cube li of brick b (which has its meta array), the brick's
+  // rest array allocated (zeroed) when missing.
+  std::uint8_t* RestOf(Brick* b, int li) {
+    if (!b->rest) {
+      b->rest.reset(new std::uint8_t[kBrickCubes * kRestBytes]());
+      ++rest_bricks;
+    }
+    return b->rest.get() + li * kRestBytes;
   }
 
   static bool InRange(const Eigen::Vector3i& ci) {
@@ -311,10 +327,16 @@ struct VoxelGrid::Impl {
   std::optional<Cube> FindCube(const Eigen::Vector3i& ci) const {
     const Brick* b = FindBrick(BrickOf(ci));
     if (!b || !b->data) return std::nullopt;
-    return CubeIn(b->data.get(), LocalIndex(ci));
+    return CubeIn(*b, LocalIndex(ci));
   }
-  Cube GetCube(const Eigen::Vector3i& ci) { return CubeIn(GetBrick(BrickOf(ci))->data.get(), LocalIndex(ci)); }
-  std::uint8_t* Get(const Eigen::Vector3i& ci) { return GetCube(ci).m; }
+  // Cube ci with both arrays of its brick (allocated when missing).
+  Cube GetCube(const Eigen::Vector3i& ci) {
+    Brick* b = GetBrick(BrickOf(ci));
+    const int li = LocalIndex(ci);
+    return {b->data.get() + li, RestOf(b, li)};
+  }
+  // The meta byte of cube ci (its brick's meta array allocated when missing).
+  std::uint8_t* Get(const Eigen::Vector3i& ci) { return GetBrick(BrickOf(ci))->data.get() + LocalIndex(ci); }
   std::int8_t* GetSite(const Eigen::Vector3i& ci) { return GetSiteBrick(BrickOf(ci))->site + LocalIndex(ci) * 3; }
   bool InClip(const Eigen::Vector3i& ci) const {
     return (ci.array() >= clip_lo.array()).all() && (ci.array() <= clip_hi.array()).all();
@@ -393,8 +415,9 @@ struct VoxelGrid::Impl {
     switch (StateOf(c.m)) {
       case CellState::kUnknown: ChangeState(c.m, ci, CellState::kFree); break;
       case CellState::kOccupied:
-        if (c.r[0] > 0) --c.r[0];
-        if (c.r[0] == 0) {
+        // (An occupied cube has its rest bytes: only endpoints and SetState make one.)
+        if (c.r && c.r[0] > 0) --c.r[0];
+        if (!c.r || c.r[0] == 0) {
           *c.m &= static_cast<std::uint8_t>(~kHasCam);
           ChangeState(c.m, ci, CellState::kFree);
         }
@@ -465,24 +488,21 @@ struct VoxelGrid::Impl {
     return true;
   }
 
-  // A direct-mapped cache from brick index to its cube array, for one
-  // InsertPoints call (cube arrays do not move while bricks are only added).
+  // A direct-mapped cache from brick key (PackKey) to the brick (with its meta
+  // array), for one InsertPoints call (bricks do not move while only added).
   struct BrickCache {
-    static constexpr int kSlots = 64;
-    Eigen::Vector3i index[kSlots];
-    std::uint8_t* data[kSlots] = {};
-    static int SlotOf(int bx, int by, int bz) {
-      return static_cast<int>((static_cast<unsigned>(bx) * 73856093u ^ static_cast<unsigned>(by) * 19349663u ^
-                               static_cast<unsigned>(bz) * 83492791u) &
-                              (kSlots - 1));
-    }
+    static constexpr int kSlots = 256;
+    std::uint64_t key[kSlots];
+    Brick* brick[kSlots] = {};
   };
-  std::uint8_t* CubeArray(BrickCache* cache, int bx, int by, int bz) {
-    const int s = BrickCache::SlotOf(bx, by, bz);
-    if (cache->data[s] && cache->index[s] == Eigen::Vector3i(bx, by, bz)) return cache->data[s];
-    cache->index[s] = Eigen::Vector3i(bx, by, bz);
-    cache->data[s] = GetBrick(cache->index[s])->data.get();
-    return cache->data[s];
+  Brick* CachedBrick(BrickCache* cache, int bx, int by, int bz) {
+    const Eigen::Vector3i b(bx, by, bz);
+    const std::uint64_t key = PackKey(b);
+    const auto s = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 56);  // 8 bits: 256 slots
+    if (cache->brick[s] && cache->key[s] == key) return cache->brick[s];
+    cache->key[s] = key;
+    cache->brick[s] = GetBrick(b);
+    return cache->brick[s];
   }
 
   // Free-space clearing along one ray (pass 3 of InsertPoints): every cube from
@@ -502,19 +522,29 @@ struct VoxelGrid::Impl {
     const int sx = dda.step[0], sy = dda.step[1], sz = dda.step[2];
     std::int64_t tx = dda.t_next[0], ty = dda.t_next[1], tz = dda.t_next[2];
     const std::int64_t dx = dda.t_delta[0], dy = dda.t_delta[1], dz = dda.t_delta[2];
-    std::uint8_t* data = CubeArray(cache, bx, by, bz);
+    Brick* brick = CachedBrick(cache, bx, by, bz);
+    std::uint8_t* data = brick->data.get();
     // One axis steps per cube, and a brick is left only across the stepped axis
     // (its local coordinate at -1 or 8; >> is arithmetic in C++20).
     auto leave = [&](int* l, int* b) {
       *b += *l >> kBrickBits;
       *l &= 7;
-      data = CubeArray(cache, bx, by, bz);
+      brick = CachedBrick(cache, bx, by, bz);
+      data = brick->data.get();
     };
     for (int n = dda.n; n > 0; --n) {
       const int li = lx | (ly << kBrickBits) | (lz << (2 * kBrickBits));
       std::uint8_t* c = data + li;  // meta byte
-      if ((c[0] & kRule) != kDone && !(c[0] & (kEndMark | kRayMark))) {
-        ClearCrossed(CubeIn(data, li),
+      const std::uint8_t m = c[0];
+      if ((m & kStateMask) <= static_cast<std::uint8_t>(CellState::kFree)) {
+        // Unknown or free (most cubes): the rule makes it free and observed, a
+        // change of the meta byte alone (the distance field tracks obstacles
+        // only). Written without a branch, since whether a cube was reached
+        // before is what a branch here would mispredict; an end cube keeps its byte.
+        const auto cleared = static_cast<std::uint8_t>((m & ~kStateMask) | kDone);
+        c[0] = (m & kEndMark) ? m : cleared;
+      } else if (!(m & (kEndMark | kRayMark))) {
+        ClearCrossed(CubeIn(*brick, li),
                      Eigen::Vector3i(bx * kBrickSide + lx, by * kBrickSide + ly, bz * kBrickSide + lz));
         if ((c[0] & kRule) != kDone) {
           c[0] |= kRayMark;
@@ -729,11 +759,12 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
       cache = m.GetBrick(bi);
       cache_index = bi;
     }
-    std::uint8_t* c = cache->data.get() + LocalIndex(ci);  // meta byte
+    const int li = LocalIndex(ci);
+    std::uint8_t* c = cache->data.get() + li;  // meta byte
     if (c[0] & kEndMark) continue;
     c[0] |= kEndMark;
     m.marked.push_back(c);
-    m.end_rest.push_back(cache->data.get() + kBrickCubes + LocalIndex(ci) * kRestBytes);
+    m.end_rest.push_back(m.RestOf(cache, li));
     m.marked_point.push_back(static_cast<std::uint32_t>(i));
     m.marked_index.push_back(ci);
   }
@@ -816,9 +847,9 @@ std::size_t VoxelGrid::Vanish(SimTimeNs now, double odometer_m) {
   const std::uint32_t now_o = Impl::OdoTicks(odometer_m);
   std::size_t n = 0;
   for (auto& b : m.bricks) {
-    if (!b->data) continue;
+    if (!b->rest) continue;  // occupied and obstacle cubes have rest bytes (endpoints, SetState)
     for (int i = 0; i < kBrickCubes; ++i) {
-      const Cube cube = CubeIn(b->data.get(), i);
+      const Cube cube = CubeIn(*b, i);
       std::uint8_t* c = cube.m;
       const CellState s = StateOf(c);
       if (s != CellState::kOccupied && s != CellState::kObstacle) continue;
@@ -851,7 +882,7 @@ int VoxelGrid::InliersAt(const Eigen::Vector3d& p_W) const {
   Eigen::Vector3i ci;
   if (!p_W.allFinite() || !impl_->Index(p_W, &ci)) return 0;
   const auto c = impl_->FindCube(ci);
-  return c ? c->r[0] : 0;
+  return c && c->r ? c->r[0] : 0;
 }
 
 double VoxelGrid::DistanceToObstacle(const Eigen::Vector3d& p_W) const { return impl_->Distance(p_W); }
@@ -953,7 +984,8 @@ std::array<std::size_t, kNumCellStates> VoxelGrid::CountByState() const {
 std::size_t VoxelGrid::MemoryBytes() const {
   const Impl& m = *impl_;
   return m.bricks.size() * (sizeof(Brick) + sizeof(std::unique_ptr<Brick>)) +
-         m.data_bricks * kBrickCubes * kCubeBytes + m.keys.capacity() * sizeof(std::uint64_t) +
+         m.data_bricks * kBrickCubes + m.rest_bricks * kBrickCubes * kRestBytes +
+         m.keys.capacity() * sizeof(std::uint64_t) +
          m.vals.capacity() * sizeof(std::uint32_t) +
          (m.added.capacity() + m.removed.capacity()) * sizeof(Eigen::Vector3i) + m.proto.capacity();
 }
@@ -972,14 +1004,14 @@ void VoxelGrid::ForEachCube(const std::function<void(const CubeInfo&)>& f) const
   for (const auto& b : impl_->bricks) {
     if (!b->data) continue;
     for (int i = 0; i < kBrickCubes; ++i) {
-      const Cube cube = CubeIn(b->data.get(), i);
+      const Cube cube = CubeIn(*b, i);
       const std::uint8_t* c = cube.m;
       if (!(c[0] & kObserved)) continue;
       CubeInfo info;
       info.index = b->index * kBrickSide + Eigen::Vector3i(i & 7, (i >> 3) & 7, i >> 6);
       info.center = impl_->Center(info.index);
       info.state = StateOf(c);
-      info.inliers = cube.r[0];
+      info.inliers = cube.r ? cube.r[0] : 0;
       f(info);
     }
   }

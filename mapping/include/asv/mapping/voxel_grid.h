@@ -11,10 +11,12 @@
 // indexing that PCL's VoxelGrid and OctoMap (key = floor(p / r) + 2^15) use.
 //
 // Storage (voxblox-like): hashed bricks of 8^3 cubes, allocated on first write,
-// so only observed space (plus the distance halo, below) costs memory. An observed
-// brick's cube is 15 bytes (12 packed map bytes and a 3-byte distance offset); a
-// brick of the distance halo that holds no observed cube stores only the offsets,
-// 3 bytes per cube. Extent limits: cube indices must lie in [-2^23, 2^23) on every
+// so only observed space (plus the distance halo, below) costs memory. A brick
+// holding an endpoint (or a state set by SetState) stores 15 bytes per cube (a
+// meta byte, 11 bytes of inliers, camera and stamps, a 3-byte distance offset); a
+// brick that rays only crossed (observed free space) stores the meta byte and the
+// offset, 4 bytes per cube; a brick of the distance halo that holds no observed
+// cube stores only the offsets, 3 bytes per cube. Extent limits: cube indices must lie in [-2^23, 2^23) on every
 // axis (+-838 km at 0.1 m); points outside are skipped and counted as out of range.
 // Time stamps saturate after 46.6 h of simulated time (10 ms ticks in 24 bits),
 // odometer stamps after 167 km (1 cm ticks in 24 bits).
