@@ -48,6 +48,10 @@ struct ReplayArgs {
   int max_frames = 0;  // 0: all
   std::uint64_t seed = 1;
   int window_keyframes = -1;  // >= 2: window refinement on; 0: off; -1: OdometryOptions' default
+  // Keyframe policy overrides (OdometryOptions); negative: the default.
+  double keyframe_max_rotation_deg = -1.0;
+  int keyframe_min_inliers = -1;
+  int keyframe_points_from_tracks = -1;  // 1: from the inlier tracks; 0: whole-image stereo
 };
 
 // Converts the dataset reader's calibration into the vision module's.
@@ -156,6 +160,12 @@ int RunReplay(const ReplayArgs& args) {
     vo_opt.odometry.window_refinement = true;
     vo_opt.odometry.window_keyframes = args.window_keyframes;
   }
+  if (args.keyframe_max_rotation_deg >= 0) vo_opt.odometry.keyframe_max_rotation_deg = args.keyframe_max_rotation_deg;
+  if (args.keyframe_min_inliers >= 0) vo_opt.odometry.keyframe_min_inliers = args.keyframe_min_inliers;
+  if (args.keyframe_points_from_tracks >= 0) {
+    vo_opt.odometry.keyframe_points_from_tracks = args.keyframe_points_from_tracks == 1;
+  }
+  if (const Status vs = vo_opt.Validate(); !vs.ok()) return ReportStatus(cmd, vs);
   if (has_gt) {
     const auto T0 = GroundTruthAt(seq.ground_truth, seq.frames.front().t_ns);
     if (T0) vo_opt.T_W_B_initial = *T0;
@@ -290,6 +300,16 @@ void AddReplayCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--seed", args->seed, "Master seed (RANSAC streams derive from it)")->capture_default_str();
   sub->add_option("--window-keyframes", args->window_keyframes,
                   "Keyframes of the VO's sliding-window refinement (>= 2: on; 0: off; -1: the default, off)")
+      ->capture_default_str();
+  sub->add_option("--keyframe-max-rotation-deg", args->keyframe_max_rotation_deg,
+                  "A tracked frame turned more than this from the VO keyframe becomes the keyframe (< 0: the default)")
+      ->capture_default_str();
+  sub->add_option("--keyframe-min-inliers", args->keyframe_min_inliers,
+                  "A tracked frame with fewer inliers becomes the VO keyframe (< 0: the default)")
+      ->capture_default_str();
+  sub->add_option("--keyframe-points-from-tracks", args->keyframe_points_from_tracks,
+                  "New VO keyframes take their stereo points from the inlier tracks (1) or a whole-image stereo "
+                  "pass (0); -1: the default")
       ->capture_default_str();
   table.Add(sub, [args] {
     ReplayArgs a = *args;

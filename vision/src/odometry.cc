@@ -74,8 +74,9 @@ Status OdometryOptions::Validate() const {
   ASV_RETURN_IF_ERROR(egomotion.Validate());
   if (!(disparity_sigma_px > 0)) return Status::InvalidInput("odometry: disparity_sigma_px must be > 0");
   if (!(min_disparity_px > 0)) return Status::InvalidInput("odometry: min_disparity_px must be > 0");
-  if (keyframe_min_inliers < 0 || keyframe_max_frames < 1) {
-    return Status::InvalidInput("odometry: keyframe_min_inliers >= 0 and keyframe_max_frames >= 1");
+  if (keyframe_min_inliers < 0 || keyframe_max_frames < 1 || !(keyframe_max_rotation_deg > 0)) {
+    return Status::InvalidInput(
+        "odometry: keyframe_min_inliers >= 0, keyframe_max_frames >= 1 and keyframe_max_rotation_deg > 0");
   }
   if (predicted_radius_growth_px < 0 || !(gate_m_per_frame > 0) || !(gate_deg_per_frame > 0)) {
     return Status::InvalidInput("odometry: predicted_radius_growth_px >= 0 and gates > 0 required");
@@ -372,7 +373,9 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     frames_since_usable_ = 0;
     last_T_C_Ckf_ = step.egomotion.T_C_Cref;
     const bool weak = step.egomotion.num_inliers < options_.keyframe_min_inliers;
-    if (weak || step.mode == OdometryMode::kRelocalised ||
+    // Rotation from the keyframe (see OdometryOptions::keyframe_max_rotation_deg).
+    const bool turned = RadToDeg(RotationAngle(step.egomotion.T_C_Cref)) > options_.keyframe_max_rotation_deg;
+    if (weak || turned || step.mode == OdometryMode::kRelocalised ||
         frames_since_keyframe_ >= options_.keyframe_max_frames) {
       if (options_.keyframe_points_from_tracks && step.mode == OdometryMode::kTracked && !have_cur_points) {
         // The new keyframe's stereo points come from the inlier tracks (their

@@ -5,6 +5,7 @@
 #include "asv/vision/odometry.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "stereo_matcher_testdata.h"
 
@@ -124,6 +125,73 @@ TEST(StereoOdometry, BlankFramesAreLostAndKeepTheKeyframe) {
   ASSERT_TRUE(s->mode == OdometryMode::kTracked || s->mode == OdometryMode::kRelocalised) << ToString(s->mode);
   EXPECT_EQ(s->keyframe_id, 0);
   EXPECT_NEAR(s->egomotion.T_C_Cref.translation().x(), -6 * kStepM, 0.03);
+}
+
+// The plane z = kDepth of the reference left camera seen by a camera at
+// T_C_Cref (p_C = T_C_Cref p_Cref): the plane-induced homography
+// K (R + t n^T / d) K^-1 of the reference view, which is exact for a plane.
+// `texture` holds the reference view with a margin of (80, 60) px.
+cv::Mat PlaneView(const cv::Mat& texture, const StereoRig& rig, const Transform& T_C_Cref) {
+  Eigen::Matrix3d K;
+  K << rig.camera.fx, 0, rig.camera.cx, 0, rig.camera.fy, rig.camera.cy, 0, 0, 1;
+  const Eigen::Matrix3d H = K *
+                            (T_C_Cref.linear() + T_C_Cref.translation() * Eigen::RowVector3d(0, 0, 1.0 / kDepth)) *
+                            K.inverse();
+  Eigen::Matrix3d from_texture;
+  from_texture << 1, 0, -80, 0, 1, -60, 0, 0, 1;
+  const Eigen::Matrix3d M = H * from_texture;
+  cv::Mat Mcv(3, 3, CV_64F);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) Mcv.at<double>(r, c) = M(r, c);
+  }
+  cv::Mat out;
+  cv::warpPerspective(texture, out, Mcv, cv::Size(rig.camera.width, rig.camera.height), cv::INTER_LINEAR,
+                      cv::BORDER_REPLICATE);
+  return out;
+}
+
+// Yaw on the spot, 2 deg per frame, facing the textured plane (the turns of
+// indoor-test1's flights): the rotation since the keyframe, not the inlier
+// count, starts a new keyframe once it exceeds keyframe_max_rotation_deg.
+// Frame 3 has turned 6 deg (> 5 deg) and becomes the keyframe; frames 4 and 5
+// are measured against it. Without the rotation rule the plane keeps enough
+// inliers for the first keyframe to serve all 6 frames.
+TEST(StereoOdometry, RotationFromTheKeyframeStartsANewKeyframe) {
+  const StereoRig rig = MakeRig();
+  const cv::Mat texture = testing::RandomTexture(480, 360, 44);
+  constexpr double kStepDeg = 2.0;
+  const Transform T_Cr_Cl = MakeTransform(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-kBaseline, 0, 0));
+  auto frame = [&](int k) {
+    const Transform T_C_Cref = MakeTransform(
+        Eigen::Matrix3d(Eigen::AngleAxisd(DegToRad(kStepDeg * k), Eigen::Vector3d::UnitY())), Eigen::Vector3d::Zero());
+    return std::make_pair(PlaneView(texture, rig, T_C_Cref), PlaneView(texture, rig, T_Cr_Cl * T_C_Cref));
+  };
+  for (const double max_rotation_deg : {5.0, 1000.0}) {
+    OdometryOptions o;
+    o.keyframe_max_rotation_deg = max_rotation_deg;
+    StereoOdometry vo(rig, o);
+    Transform T_Ckf_C0 = Transform::Identity();  // keyframe relative to frame 0
+    int keyframes = 0;
+    for (int k = 0; k < 6; ++k) {
+      const auto [l, r] = frame(k);
+      auto s = vo.Process(l, r);
+      ASSERT_TRUE(s.ok()) << s.status().message();
+      if (k == 0) continue;
+      ASSERT_EQ(s->mode, OdometryMode::kTracked) << k << " " << s->egomotion.message;
+      // Chained through the keyframes, the yaw stays on the truth: 0.05 deg
+      // per frame is 0.26 px at the image edge (sub-pixel matching noise).
+      const Transform T_C_C0 = s->egomotion.T_C_Cref * T_Ckf_C0;
+      EXPECT_NEAR(RadToDeg(RotationAngle(T_C_C0)), kStepDeg * k, 0.05 * k) << k;
+      if (s->new_keyframe) {
+        ++keyframes;
+        T_Ckf_C0 = T_C_C0;
+        if (max_rotation_deg < 100) {
+          EXPECT_EQ(k, 3) << "the first frame turned more than 5 deg";
+        }
+      }
+    }
+    EXPECT_EQ(keyframes, max_rotation_deg < 100 ? 1 : 0) << max_rotation_deg;
+  }
 }
 
 }  // namespace

@@ -7,7 +7,10 @@
 // Keyframes: the reference of the motion estimate is the last keyframe, not the
 // previous frame, so a hovering vehicle accumulates no drift; the current frame
 // becomes the new keyframe when its inliers against the keyframe fall below
-// `keyframe_min_inliers` (or the keyframe is older than keyframe_max_frames).
+// `keyframe_min_inliers`, when it has turned more than
+// `keyframe_max_rotation_deg` from the keyframe, or when the keyframe is older
+// than keyframe_max_frames. Only the motion of the frames that become
+// keyframes is chained, so the drift is the sum of those links' errors.
 // The world pose of a keyframe is kept by the caller (VoPoseSource), which fuses
 // the motion in a Kalman filter; this class is only relative geometry.
 //
@@ -49,9 +52,27 @@ struct OdometryOptions {
   // disparity a point may have to be used (pixels; smaller is too far to help).
   double disparity_sigma_px = 0.5;
   double min_disparity_px = 1.0;
-  // Keyframe policy (see the file comment).
-  int keyframe_min_inliers = 120;
+  // Keyframe policy (see the file comment). 80 inliers: plant-HH's far,
+  // low-contrast ground gives 76-82 inliers per frame (median), so the former
+  // 120 made 670 of its 900 frames keyframes, a link per frame; with 80 the
+  // 60 s flight's rotation drift fell from 0.0105 to 0.0079 deg/m.
+  int keyframe_min_inliers = 80;
   int keyframe_max_frames = 1000000;
+  // A tracked frame that has turned more than this (degrees) from the keyframe
+  // becomes the keyframe. The rotation error of a link grows faster than the
+  // link's rotation: on the rendered indoor-test1 flight (with depth and truth)
+  // the yaw error of the estimate against the keyframe was 0.018-0.020 deg rms
+  // up to 8 deg of turn, 0.034 deg at 12-16 deg, 0.060 at 20-25 and 0.12-0.13
+  // beyond 25 deg, and it comes from the current frame's observations (true
+  // keyframe points with the measured observations keep it; measured points
+  // with the true observations give 0.012-0.026 deg): a window tracked from
+  // the keyframe across a large turn sees the brick texture foreshortened, and
+  // its translation-only alignment is off by a spatially smooth, hence
+  // correlated, fraction of a pixel. The flight turns on the spot at about
+  // 1.3 deg per frame facing single walls, so its 54 links were mostly over
+  // 20 deg; 7 deg gives 160 links of 0.02 deg each, and the end rotation drift
+  // fell from 0.67 to 0.14-0.15 deg (5 deg: 0.18, 10 deg: 0.20 deg).
+  double keyframe_max_rotation_deg = 7.0;
   // Relocalisation needs at least this many inliers (more than tracking: the
   // whole-image matching admits more outliers).
   int reloc_min_inliers = 15;
@@ -80,12 +101,16 @@ struct OdometryOptions {
   // (src/lk_refinement.h) before the egomotion; window and tolerances there.
   bool refine_lk = true;
   // A new keyframe's stereo points: from the inlier tracks of the frame (no
-  // extra stereo pass, about 3 ms less on a keyframe frame) or, when false,
-  // from a whole-image stereo matching of the frame. The whole-image points
-  // give the prediction a point for every matched feature; on the rendered
-  // indoor-test1 60 s flight the end rotation drift was 0.67 / 1.22 / 0.72 deg
-  // (seeds 1-3) with them and 1.84 deg with the tracks' points.
-  bool keyframe_points_from_tracks = false;
+  // extra stereo pass, 10-15 ms less on a keyframe frame) or, when false, from
+  // a whole-image stereo matching of the frame (a point for every matched
+  // feature for the flow prediction and relocalisation). With the former
+  // policy (keyframes only on 120 inliers, links over 20 deg) the tracks'
+  // points gave 1.84 deg of end rotation drift on indoor-test1 against
+  // 0.67-1.22 deg; with the rotation rule above both give the same drift
+  // (indoor-test1 0.137 vs 0.133 deg, plant-HH 1.30 vs 1.42 deg), and a
+  // keyframe on 18 % of indoor frames makes the whole-image pass the p95 frame
+  // (CPU p95 16.5 ms instead of 8 ms on `asv bench vo`).
+  bool keyframe_points_from_tracks = true;
   // Sliding-window refinement (window_refinement.h) when a tracked frame
   // becomes a keyframe: the last `window_keyframes` keyframes (the oldest
   // fixed) and the inlier tracks linking consecutive ones. The new keyframe's
