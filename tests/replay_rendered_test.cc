@@ -97,9 +97,13 @@ TEST_F(ReplayRendered, IndoorFlightDriftsAtMostOnePercentOfDistance) {
   // target of 1 % applies unchanged to the shorter flight.
   EXPECT_GT(m["path_length_m"].get<double>(), 1.0);
   EXPECT_LE(m["end_drift_pct"].get<double>(), 1.0) << m.dump();
-  // Rotational drift (target 0.01 deg/m) is reported in metrics.json, not
-  // asserted: it is not met yet (0.09 deg/m on this flight, 0.02-0.04 deg/m
-  // over 60 s; bench/RESULTS.md).
+  // Rotational drift: the 0.01 deg/m target is for 60 s flights (met there,
+  // 0.0076 deg/m; bench/RESULTS.md). Over 1.8 m it is the end rotation of a
+  // few keyframe links of 0.02 deg rms each (the links' measured yaw noise
+  // up to 8 deg of turn), 0.011 deg/m here; 0.04 deg/m leaves room for that
+  // noise and still fails the keyframe policy without the rotation rule,
+  // whose links over 20 deg drift 0.053 deg/m on this flight.
+  EXPECT_LE(m["rot_drift_deg_per_m"].get<double>(), 0.04) << m.dump();
   EXPECT_EQ(m["vo_failures"].get<int>(), 0);
   EXPECT_EQ(m["skipped_frames"].get<int>(), 0);
   fs::remove_all(tmp);
