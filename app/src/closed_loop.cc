@@ -11,6 +11,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "asv/core/io.h"
@@ -261,6 +262,16 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
     if (!r.ok()) return r.status();
     renderer = std::move(*r);
   }
+  // The loop manages the two cores itself (rendering on this thread, vision
+  // on the worker): OpenCV's own thread pool (StereoBM's stripes, for one)
+  // would only contend with them. Restored when the run ends.
+  struct CvThreads {
+    int saved = cv::getNumThreads();
+    CvThreads() { cv::setNumThreads(1); }
+    ~CvThreads() { cv::setNumThreads(saved); }
+  };
+  std::optional<CvThreads> cv_threads;
+  if (o.perception == "vision") cv_threads.emplace();
   std::optional<vision::StereoCloudBuilder> cloud_builder;
   if (o.perception == "vision" && o.stereo_cloud) cloud_builder.emplace(rig, vision::StereoCloudOptions{});
   {
