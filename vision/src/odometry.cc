@@ -40,6 +40,11 @@ struct StereoOdometry::Keyframe {
   // keyframe), nullopt when feature i has no stereo match.
   std::vector<std::optional<Eigen::Vector3d>> points_C;
   int num_points = 0;
+  // True when points_C comes from a whole-image stereo matching; false when
+  // only the inlier tracks' features have a point
+  // (OdometryOptions::keyframe_points_from_tracks). Relocalisation completes
+  // them (a stereo pass over the stored features) before it matches.
+  bool whole_image_points = false;
   // The keyframe's own images (copies) for the LK refinement; empty without it.
   LkImage left_lk;
   cv::Mat right;
@@ -130,9 +135,11 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
   std::vector<std::optional<Eigen::Vector3d>> cur_points;
   std::vector<Eigen::Vector2d> cur_right;
   bool have_cur_points = false;
+  bool cur_points_whole_image = false;
   int cur_num_points = 0;
   auto compute_cur_points = [&] {
     if (have_cur_points) return;
+    cur_points_whole_image = true;
     const auto t0 = Clock::now();
     const std::vector<StereoMatch> sm = MatchStereo(cur, options_.stereo);
     cur_points.assign(cur.left.features.size(), std::nullopt);
@@ -168,6 +175,7 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     kf->features = std::move(cur);
     kf->points_C = std::move(cur_points);
     kf->num_points = cur_num_points;
+    kf->whole_image_points = cur_points_whole_image;
     keyframe_ = std::move(kf);
     frames_since_keyframe_ = 0;
     last_T_C_Ckf_ = Transform::Identity();
@@ -332,6 +340,23 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     // stereo points, the right observation from the current stereo matches.
     compute_cur_points();
     auto t0 = Clock::now();
+    if (!keyframe_->whole_image_points) {
+      // The keyframe's points came from its inlier tracks (a few hundred
+      // features): relocalisation after a gap needs a point for every
+      // matchable feature (on indoor-test1's 1 s gap, 10 inliers with the
+      // tracks' points, below reloc_min_inliers), so they are completed here,
+      // once per keyframe, from its stored features.
+      for (const StereoMatch& m : MatchStereo(keyframe_->features, options_.stereo)) {
+        auto& p = keyframe_->points_C[m.left_index];
+        if (p) continue;
+        const auto tp = TriangulateRectified(rig_, m.uv_left, m.disparity_px, options_.disparity_sigma_px,
+                                             options_.min_disparity_px);
+        if (!tp) continue;
+        p = tp->p_C0;
+        ++keyframe_->num_points;
+      }
+      keyframe_->whole_image_points = true;
+    }
     const std::vector<FeatureMatch> dm =
         MatchDescriptors(keyframe_->features.left, cur.left, options_.reloc_matching);
     step.num_reloc_matches = static_cast<int>(dm.size());
