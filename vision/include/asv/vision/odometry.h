@@ -123,7 +123,10 @@ struct OdometryOptions {
   // drift (0.13 -> 0.16 %, 0.86 -> 0.88 %), and its 11.5 ms median per keyframe
   // lifts `asv bench vo` p95 to 24 ms (target 15); with 4 iterations or 3
   // keyframes it fits the budget (p95 13.6-15.1 ms) but plant-HH drifts
-  // 1.0-1.6 %. See bench/RESULTS.md (VO section).
+  // 1.0-1.6 %. Those figures predate the rotation keyframe rule; with it (a
+  // keyframe every few frames) the window raises the drift instead
+  // (indoor-test1 18.7 deg at the end, plant-HH 4.9 deg), cause not found.
+  // See bench/RESULTS.md (VO section).
   bool window_refinement = false;
   int window_keyframes = 5;
   WindowRefinementOptions window;
