@@ -9,6 +9,7 @@
 #include "asv/core/pose.h"
 #include "asv/core/random.h"
 #include "asv/core/scenario_catalog.h"
+#include "asv/core/statistics.h"
 #include "asv/mapping/octomap_baseline.h"
 #include "asv/mapping/voxel_grid.h"
 
@@ -53,11 +54,6 @@ Result<DepthCloud> MakeBenchDepthCloud(const std::string& scene, int stride, dou
 }
 
 namespace {
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
 
 double MsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

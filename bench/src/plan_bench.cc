@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "asv/core/statistics.h"
 #include "asv/planning/refine_rrt.h"
 #include "asv/planning/scenario_map.h"
 #include "asv/planning/supercover.h"
@@ -21,14 +22,6 @@ double Quantile(std::vector<double> v, double q) {
 }
 
 namespace {
-
-double Median(const std::vector<double>& v) {
-  if (v.empty()) return 0.0;
-  std::vector<double> s = v;
-  std::sort(s.begin(), s.end());
-  const std::size_t m = s.size() / 2;
-  return s.size() % 2 ? s[m] : 0.5 * (s[m - 1] + s[m]);
-}
 
 // One Refine_RRT run with our RRT-Connect and the length-only cost.
 planning::RefineResult RunOurs(const planning::ValidityChecker& checker,

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace asv {
@@ -18,5 +19,8 @@ inline double Percentile(std::vector<double> v, double q) {
   const std::size_t hi = std::min(lo + 1, v.size() - 1);
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
+
+// The median (the mean of the two middle samples for an even count); 0 for no samples.
+inline double Median(std::vector<double> v) { return Percentile(std::move(v), 0.5); }
 
 }  // namespace asv
