@@ -127,6 +127,45 @@ TEST(StereoOdometry, BlankFramesAreLostAndKeepTheKeyframe) {
   EXPECT_NEAR(s->egomotion.T_C_Cref.translation().x(), -6 * kStepM, 0.03);
 }
 
+// A keyframe whose points came from its inlier tracks has none on the part of
+// the view that entered with it; relocalisation into that part completes the
+// keyframe's points from its stored features. Frame 1 moves 100 px (1.67 m)
+// and becomes the keyframe (keyframe_max_frames = 1; its points only on the
+// 220 px it shares with frame 0); frame 2 jumps 220 px further (too far for
+// tracking), leaving only frame 1's new 100 px strip in view.
+TEST(StereoOdometry, RelocalisesIntoThePartOfATracksOnlyKeyframeWithoutTracks) {
+  const cv::Mat texture = testing::RandomTexture(800, 240, 45);
+  auto frame = [&](double shift_px) {
+    const cv::Mat l = testing::Shift(texture, 40.0 + shift_px, 0.0)(cv::Rect(0, 0, 320, 240)).clone();
+    const cv::Mat r = testing::Shift(texture, 40.0 + shift_px + kDisparity, 0.0)(cv::Rect(0, 0, 320, 240)).clone();
+    return std::make_pair(l, r);
+  };
+  OdometryOptions o;
+  o.keyframe_points_from_tracks = true;
+  o.keyframe_max_frames = 1;
+  o.gate_m_per_frame = 100.0;  // the jump is not a plausible flight: no gate
+  o.gate_deg_per_frame = 180.0;
+  StereoOdometry vo(MakeRig(), o);
+  const double shifts_px[] = {0.0, 100.0, 320.0};
+  for (int k = 0; k < 3; ++k) {
+    const auto [l, r] = frame(shifts_px[k]);
+    auto s = vo.Process(l, r);
+    ASSERT_TRUE(s.ok()) << s.status().message();
+    if (k == 1) {
+      ASSERT_EQ(s->mode, OdometryMode::kTracked) << s->egomotion.message;
+      ASSERT_TRUE(s->new_keyframe);
+    }
+    if (k == 2) {
+      ASSERT_EQ(s->mode, OdometryMode::kRelocalised) << s->egomotion.message;
+      EXPECT_EQ(s->keyframe_id, 1);
+      // 220 px at 5 m and fx 300 px is 3.67 m; the 6 px disparities give a
+      // few per cent of depth, hence of this translation (10 % as above).
+      EXPECT_NEAR(s->egomotion.T_C_Cref.translation().x(), -220.0 * kDepth / kFx, 0.37);
+      EXPECT_LT(RadToDeg(RotationAngle(s->egomotion.T_C_Cref)), 1.0);
+    }
+  }
+}
+
 // The plane z = kDepth of the reference left camera seen by a camera at
 // T_C_Cref (p_C = T_C_Cref p_Cref): the plane-induced homography
 // K (R + t n^T / d) K^-1 of the reference view, which is exact for a plane.
