@@ -52,6 +52,7 @@ struct Micro {
   bool has_goal = false;
   bool cautious = false;
   int attempts = 0;
+  bool backed_off = false;  // kPlanTo: a back-off from a too-close start was flown
   // kHold
   double hold_s = 0.0;
   double contact_force_N = 0.0;
@@ -452,11 +453,47 @@ struct PlanSupervisor::Impl {
     action.reset();
   }
 
+  // Where to back off to when `p` is closer to an obstacle than the planner's
+  // clearance (a start the planner refuses, e.g. after braking next to an
+  // obstacle that the map showed late): along the distance field's gradient
+  // (central differences over one cube) by the missing clearance plus one
+  // cube, at most 0.5 m, inside the bounds. nullopt when p is clear or the
+  // field gives no direction.
+  std::optional<Eigen::Vector3d> BackOffTarget(const Eigen::Vector3d& p) const {
+    const double need = checker->required_clearance();
+    const double d = grid->DistanceToObstacle(p);
+    if (d >= need) return std::nullopt;
+    const double h = grid->resolution();
+    Eigen::Vector3d g;
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(i) * h;
+      g[i] = grid->DistanceToObstacle(p + e) - grid->DistanceToObstacle(p - e);
+    }
+    if (g.norm() < 1e-9) return std::nullopt;
+    const double step = std::min(0.5, need - d + h);
+    Eigen::Vector3d q = p + g.normalized() * step;
+    q = q.cwiseMax(bounds.min).cwiseMin(bounds.max);
+    return q;
+  }
+
   // Starts the front micro-action; false when it failed (then Finish was called).
   bool StartMicro(SimTimeNs t) {
     Micro& m = micros.front();
     if (m.kind == Micro::kPlanTo) {
       const Waypoint from = have_ref ? Waypoint{last_ref.p_W, last_ref.yaw_rad} : Pose();
+      if (!m.backed_off) {
+        if (const auto q = BackOffTarget(from.p)) {
+          // Fly straight out of the obstacles' clearance first (slowly, on
+          // the heading it has), then plan from there.
+          m.backed_off = true;
+          log->Emit(t, "back_off")
+              .Add("from", fmt::format("{:.2f},{:.2f},{:.2f}", from.p.x(), from.p.y(), from.p.z()))
+              .Add("to", fmt::format("{:.2f},{:.2f},{:.2f}", q->x(), q->y(), q->z()))
+              .Add("clearance_m", grid->DistanceToObstacle(from.p));
+          micros.push_front(Straight("back_off", ControlMode::kFreeFlight, *q, from.yaw_rad, opt.speed_min_mps));
+          return StartMicro(t);
+        }
+      }
       double wall = 0;
       auto path = PlanPath(t, from, m.goal, m.cautious, m.attempts, &wall);
       if (!stats.moved) stats.tp_s += wall;
