@@ -116,6 +116,16 @@ StereoOdometry& StereoOdometry::operator=(StereoOdometry&&) noexcept = default;
 
 bool StereoOdometry::has_keyframe() const { return keyframe_ != nullptr; }
 
+void StereoOdometry::DropKeyframe() {
+  keyframe_.reset();
+  frames_since_keyframe_ = 0;
+  last_T_C_Ckf_.reset();
+  delta_T_Ccur_Cprev_ = Transform::Identity();
+  frames_since_usable_ = 0;
+  have_velocity_ = false;
+  reinitialised_last_frame_ = false;
+}
+
 Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat& right) {
   const auto t_start = Clock::now();
   OdometryStep step;

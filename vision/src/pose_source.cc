@@ -25,6 +25,7 @@ Status VoPoseSourceOptions::Validate() const {
   if (!(min_rotation_var_rad2 >= 0) || !(min_translation_var_m2 >= 0)) {
     return Status::InvalidInput("vo: covariance floors must be >= 0");
   }
+  if (max_consecutive_rejections < 0) return Status::InvalidInput("vo: max_consecutive_rejections must be >= 0");
   return Status::Ok();
 }
 
@@ -97,6 +98,11 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
           out.mode = "rejected";
           out.degraded = true;
           ++vo_failures_;
+          if (options_.max_consecutive_rejections > 0 &&
+              ++consecutive_rejections_ >= options_.max_consecutive_rejections) {
+            odometry_.DropKeyframe();
+            consecutive_rejections_ = 0;
+          }
           if (options_.hold_when_lost) {
             filter_ = before_predict;
             filter_.HoldStill(dt_s);
@@ -117,6 +123,7 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
       }
       filter_.Update(T_W_B_meas, cov);
       out.degraded = false;
+      consecutive_rejections_ = 0;
       break;
     }
     case OdometryMode::kLost:

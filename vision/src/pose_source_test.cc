@@ -141,6 +141,77 @@ TEST(VoPoseSource, HoldWhenLostKeepsTheLastEstimateThroughAGapAndRecoversAfterIt
   EXPECT_LT(worst_after, 0.01);
 }
 
+// The motion gate on a keyframe that measures consistently but wrongly: from
+// frame 1 on the images are rendered 0.15 m to the side of the true pose (as
+// if the keyframe's points had been matched one texture period off), beyond
+// the gate's 1 m/s * dt + 0.05 m = 0.117 m. The odometry's own prediction gate
+// is opened wide here (1 m per frame), as it is after two re-initialisations in
+// a row (the velocity is then unknown and not gated: the closed loop's case), so
+// it tracks them against the first keyframe with many inliers, consistently.
+// The pose source's gate rejects them; after
+// max_consecutive_rejections the keyframe is dropped, a new one starts at the
+// held estimate, and the estimate follows the motion again (offset by the
+// jump it never took).
+struct GateRun {
+  int rejected = 0;
+  int degraded_from_5 = 0;
+  double motion_err_m = 0.0;  // error of the motion from frame 10 to 39
+};
+
+GateRun RunJump(int max_consecutive_rejections) {
+  const StereoRig rig = StereoRig::Default();
+  const cv::Mat tex = MakeTexture(3);
+  VoPoseSourceOptions o;
+  o.hold_when_lost = true;
+  o.max_speed_mps = 1.0;
+  o.max_rate_rad_s = 1.0;
+  o.max_consecutive_rejections = max_consecutive_rejections;
+  o.odometry.gate_m_per_frame = 1.0;
+  VoPoseSource vo(rig, o);
+  const double dt = 1.0 / 15.0;
+  const Transform jump = MakeTransform(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, -0.15, 0.0));
+  GateRun out;
+  Transform est10 = Transform::Identity();
+  for (int k = 0; k < 40; ++k) {
+    const double t = k * dt;
+    PoseSourceInput in = MakeInput(tex, rig, t, false);
+    if (k >= 1) {
+      // Render at the shifted pose: the scene appears 0.15 m to the side.
+      const Transform T_W_C0 = TruePose(0.0) * rig.T_B_C0;
+      const Transform T_C_P = (jump * TruePose(t) * rig.T_B_C0).inverse() * T_W_C0;
+      const Transform T_C1_C = MakeTransform(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-rig.baseline_m, 0, 0));
+      in.left = Render(tex, rig.camera, T_C_P);
+      in.right = Render(tex, rig.camera, T_C1_C * T_C_P);
+    }
+    auto est = vo.Update(in);
+    EXPECT_TRUE(est.ok()) << est.status().message();
+    if (!est.ok()) return out;
+    if (est->mode == "rejected") ++out.rejected;
+    if (k == 10) est10 = est->T_W_B;
+    if (k >= 5 && est->degraded) ++out.degraded_from_5;
+    if (k == 39) {
+      const Eigen::Vector3d moved_est = est->T_W_B.translation() - est10.translation();
+      const Eigen::Vector3d moved_true = TruePose(t).translation() - TruePose(10 * dt).translation();
+      out.motion_err_m = (moved_est - moved_true).norm();
+    }
+  }
+  return out;
+}
+
+TEST(VoPoseSource, PersistentGateRejectionsReanchorTheKeyframeAtTheHeldEstimate) {
+  const GateRun on = RunJump(3);
+  EXPECT_EQ(on.rejected, 3);
+  // Frame 4 re-initialises (degraded); from 5 on every frame is tracked.
+  EXPECT_EQ(on.degraded_from_5, 0);
+  // 0.40 m of true motion over frames 10-39, tracked as in the tests above.
+  EXPECT_LT(on.motion_err_m, 0.01);
+  // Without it every frame is rejected until the keyframe policy happens to
+  // replace the keyframe: here the 7 deg rotation rule at frame 37 (3 deg/s);
+  // the closed loop's vehicle hovers on a rejected pose and never turns so far.
+  const GateRun off = RunJump(0);
+  EXPECT_GE(off.rejected, 30);
+}
+
 TEST(MocapPoseSource, NoiseHasTheConfiguredStatisticsAndRepeatsWithTheSeed) {
   MocapPoseSourceOptions o;
   o.seed = 42;

@@ -189,6 +189,12 @@ class StereoOdometry {
   const StereoRig& rig() const { return rig_; }
   bool has_keyframe() const;
 
+  // Forgets the keyframe and the motion model: the next textured frame starts
+  // a new keyframe (mode kInitialised), as the first frame did. For a caller
+  // that no longer trusts the keyframe (VoPoseSource: its measurements keep
+  // failing the motion gate, the keyframe's points or anchor are wrong).
+  void DropKeyframe();
+
  private:
   // Appends the new keyframe (this tracked frame) to the window, refines the
   // window and applies the correction to step->egomotion.T_C_Cref.

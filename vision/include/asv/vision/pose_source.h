@@ -111,6 +111,15 @@ struct VoPoseSourceOptions {
   double max_rate_rad_s = 0.0;
   double gate_margin_m = 0.05;
   double gate_margin_rad = 0.05;
+  // After this many rejected frames without an accepted one between them (0:
+  // never; only with the gate on) the odometry's keyframe is dropped, and the
+  // next frame starts a new one at the held estimate. A keyframe whose stereo
+  // points are wrong (a repeated texture matched one period off) or whose
+  // anchor is wrong gives consistent measurements against itself; the gate
+  // rejects them all, and on a hovering vehicle no keyframe rule replaces it
+  // (indoor-test1 seeds 2 and 3 with a 256 px disparity range: rejected from
+  // 30.0 s and 32.8 s to the end of the run).
+  int max_consecutive_rejections = 3;
 
   Status Validate() const;
 };
@@ -134,6 +143,7 @@ class VoPoseSource final : public PoseSource {
   // World pose of the left camera at the current keyframe.
   std::optional<Transform> T_W_Ckf_;
   int vo_failures_ = 0;
+  int consecutive_rejections_ = 0;
 };
 
 struct MocapPoseSourceOptions {
