@@ -52,6 +52,7 @@ struct ReplayArgs {
   double keyframe_max_rotation_deg = -1.0;
   int keyframe_min_inliers = -1;
   int keyframe_points_from_tracks = -1;  // 1: from the inlier tracks; 0: whole-image stereo
+  double max_disparity_px = -1.0;        // stereo and circular matching range; negative: the default
 };
 
 // Converts the dataset reader's calibration into the vision module's.
@@ -164,6 +165,10 @@ int RunReplay(const ReplayArgs& args) {
   if (args.keyframe_min_inliers >= 0) vo_opt.odometry.keyframe_min_inliers = args.keyframe_min_inliers;
   if (args.keyframe_points_from_tracks >= 0) {
     vo_opt.odometry.keyframe_points_from_tracks = args.keyframe_points_from_tracks == 1;
+  }
+  if (args.max_disparity_px >= 0) {
+    vo_opt.odometry.stereo.max_disparity_px = args.max_disparity_px;
+    vo_opt.odometry.circular.max_disparity_px = args.max_disparity_px;
   }
   if (const Status vs = vo_opt.Validate(); !vs.ok()) return ReportStatus(cmd, vs);
   if (has_gt) {
@@ -310,6 +315,10 @@ void AddReplayCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--keyframe-points-from-tracks", args->keyframe_points_from_tracks,
                   "New VO keyframes take their stereo points from the inlier tracks (1) or a whole-image stereo "
                   "pass (0); -1: the default")
+      ->capture_default_str();
+  sub->add_option("--max-disparity", args->max_disparity_px,
+                  "Largest disparity the VO's stereo and circular matching search, px (< 0: the default, 128; "
+                  "f b / d is the nearest depth it sees)")
       ->capture_default_str();
   table.Add(sub, [args] {
     ReplayArgs a = *args;
