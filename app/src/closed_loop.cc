@@ -188,6 +188,41 @@ Status ClosedLoopOptions::Validate() const {
   return scenario.Validate();
 }
 
+vision::VoPoseSourceOptions ClosedLoopVoOptions(const Scenario& sc, const StereoRig& rig,
+                                               const Transform& T_W_B_start) {
+  vision::VoPoseSourceOptions vo;
+  vo.T_W_B_initial = T_W_B_start;
+  // The executive brakes and hovers on a degraded pose: the filter holds the
+  // last estimate instead of extrapolating the old velocity.
+  vo.hold_when_lost = true;
+  // The disparity range covers the nearest surface the mission flies to (the
+  // body centre carries the camera; f = 806 px, b = 0.11 m). The paper's
+  // indoor target lies 0.50 m from the east wall: 192 px (f b / 192 = 0.46 m)
+  // keeps the wall in range while the vehicle turns there (128 px reaches only
+  // 0.69 m, and VO was lost there). A visual or physical inspection flies at
+  // its standoff on the VO estimate, which the tracking tolerance can bring
+  // closer: wall-vi seed 1 came to 0.461 m from the wall, where every stereo
+  // point lay beyond 192 px and the VO stayed lost. There the range reaches
+  // standoff - kStandoffToleranceM (0.35 m: 256 px). Not wider elsewhere: with
+  // 256 px indoor-test1 seeds 2 and 3 failed (more wrong stereo candidates on
+  // the repeated brick rows: a keyframe whose motion the gate rejected for the
+  // rest of the run, and a phantom obstacle at the target).
+  constexpr double kStandoffToleranceM = 0.15;
+  double max_disparity_px = 192.0;
+  if (sc.mission.task == TaskKind::kVisualInspect || sc.mission.task == TaskKind::kPhysicalInspect) {
+    const double nearest_m = std::max(sc.mission.standoff_m - kStandoffToleranceM, 0.1);
+    const double needed_px = rig.camera.fx * rig.baseline_m / nearest_m;
+    max_disparity_px = std::max(max_disparity_px, 16.0 * std::ceil(needed_px / 16.0));
+  }
+  vo.odometry.stereo.max_disparity_px = max_disparity_px;
+  vo.odometry.circular.max_disparity_px = max_disparity_px;
+  // The missions fly at most 0.5 m/s and 0.5 rad/s (plan supervisor limits);
+  // a measurement beyond twice that since the last estimate is rejected.
+  vo.max_speed_mps = 1.0;
+  vo.max_rate_rad_s = 1.0;
+  return vo;
+}
+
 Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   ASV_RETURN_IF_ERROR(o.Validate());
   const Scenario& sc = o.scenario;
@@ -275,21 +310,7 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   std::optional<vision::StereoCloudBuilder> cloud_builder;
   if (o.perception == "vision" && o.stereo_cloud) cloud_builder.emplace(rig, vision::StereoCloudOptions{});
   {
-    vision::VoPoseSourceOptions vo;
-    vo.T_W_B_initial = T_start;
-    // The executive brakes and hovers on a degraded pose: the filter holds the
-    // last estimate instead of extrapolating the old velocity.
-    vo.hold_when_lost = true;
-    // The paper's indoor target lies 0.50 m from the east wall, and the body
-    // centre carries the camera: a disparity range to 192 px (f b / 192 =
-    // 0.46 m) keeps the wall in stereo range while the vehicle turns there to
-    // the target's yaw (128 px reaches only 0.69 m, and VO was lost there).
-    vo.odometry.stereo.max_disparity_px = 192.0;
-    vo.odometry.circular.max_disparity_px = 192.0;
-    // The missions fly at most 0.5 m/s and 0.5 rad/s (plan supervisor limits);
-    // a measurement beyond twice that since the last estimate is rejected.
-    vo.max_speed_mps = 1.0;
-    vo.max_rate_rad_s = 1.0;
+    const vision::VoPoseSourceOptions vo = ClosedLoopVoOptions(sc, rig, T_start);
     vision::MocapPoseSourceOptions mo;
     mo.seed = DeriveSeed(o.seed, "mocap");
     auto ps = vision::MakePoseSource(o.pose, rig, vo, mo);

@@ -20,6 +20,7 @@
 #include "asv/core/scenario.h"
 #include "asv/core/status.h"
 #include "asv/executive/command_script.h"
+#include "asv/vision/pose_source.h"
 
 namespace asv::app {
 
@@ -67,5 +68,13 @@ struct ClosedLoopResult {
 // Runs the mission. Bad options are InvalidInput (exit 2, nothing written); a
 // mission that fails returns ok with success = false (the report is written).
 Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& options);
+
+// The VO pose source's options of a vision run (`--pose vo`) in scenario sc
+// with the rectified rig, starting at the body pose T_W_B_start: hold on a
+// lost frame, a disparity range that reaches the mission's nearest surface
+// (a visual or physical inspection's standoff), the speed gate of the
+// missions' limits.
+vision::VoPoseSourceOptions ClosedLoopVoOptions(const Scenario& sc, const StereoRig& rig,
+                                               const Transform& T_W_B_start);
 
 }  // namespace asv::app
