@@ -193,6 +193,7 @@ Result<EscapeResult> Escape(RrtSolver& solver, const ValidityChecker& checker,
   struct Candidate {
     Eigen::Vector3d p;
     double score;
+    bool preferred;
   };
   std::vector<Candidate> cands;
   for (int i = 0; i < options.candidates; ++i) {
@@ -206,13 +207,16 @@ Result<EscapeResult> Escape(RrtSolver& solver, const ValidityChecker& checker,
     if (d_obs < options.min_obstacle_distance_m) continue;
     // Prefer far from the obstacle, close to the current heading, and short.
     const double turn = std::acos(std::clamp(dir.dot(heading), -1.0, 1.0));
-    cands.push_back({p, d_obs - 0.5 * turn - 0.25 * r});
+    const bool preferred = options.preferred && options.preferred(p);
+    cands.push_back({p, d_obs - 0.5 * turn - 0.25 * r, preferred});
   }
   if (cands.empty()) {
     return Status::Failed("escape: no safe target in free space around the vehicle");
   }
-  std::sort(cands.begin(), cands.end(),
-            [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
+    if (a.preferred != b.preferred) return a.preferred;
+    return a.score > b.score;
+  });
   EscapeResult out;
   for (const Candidate& c : cands) {
     if (checker.MotionValid(q_c, c.p)) {

@@ -194,5 +194,32 @@ TEST(Escape, ReachesACloseSafeTargetAwayFromTheObstacle) {
   }
 }
 
+// The preference puts accepted targets first whatever their score. The plain
+// choice (seed 7) retreats behind and to the left (x < 12.5, y = 7.0); with
+// only targets more than 1 m to the right (y < 4) preferred, the escape goes
+// there. With a preference nothing satisfies, the
+// choice is the plain one.
+TEST(Escape, PreferredTargetsComeFirst) {
+  BlockedCorridor w;
+  const V q_c(12.5, 5, 2), q_obs(13.5, 5, 2);
+  EscapeOptions plain;
+  auto e0 = Escape(*w.solver, *w.checker, *w.cost, q_c, 0.0, q_obs, plain);
+  ASSERT_TRUE(e0.ok()) << e0.status().message();
+  EXPECT_LT(e0->target.p.x(), q_c.x());
+  EXPECT_GE(e0->target.p.y(), 4.0);
+  EscapeOptions right = plain;
+  right.preferred = [](const V& p) { return p.y() < 4.0; };
+  auto e1 = Escape(*w.solver, *w.checker, *w.cost, q_c, 0.0, q_obs, right);
+  ASSERT_TRUE(e1.ok()) << e1.status().message();
+  EXPECT_LT(e1->target.p.y(), 4.0);
+  EXPECT_GE(w.checker->Clearance(e1->target.p), plain.target_margin_m);
+  EXPECT_GE((e1->target.p - q_obs).norm(), plain.min_obstacle_distance_m);
+  EscapeOptions none = plain;
+  none.preferred = [](const V&) { return false; };
+  auto e2 = Escape(*w.solver, *w.checker, *w.cost, q_c, 0.0, q_obs, none);
+  ASSERT_TRUE(e2.ok());
+  EXPECT_TRUE(e2->target.p.isApprox(e0->target.p));
+}
+
 }  // namespace
 }  // namespace asv::planning

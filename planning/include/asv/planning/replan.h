@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <deque>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -151,6 +152,10 @@ struct EscapeOptions {
   double target_margin_m = 0.2;
   std::uint64_t seed = 7;
   double plan_timeout_s = 0.02;  // for a path when no straight escape is valid
+  // When set, candidate targets for which it is true come first, whatever
+  // their score: e.g. targets in cubes observed free, so that a map that keeps
+  // unknown space retreats into space the camera has seen.
+  std::function<bool(const Eigen::Vector3d&)> preferred;
 };
 
 struct EscapeResult {
@@ -159,10 +164,11 @@ struct EscapeResult {
   bool straight = false;
 };
 
-// Selects a close, safe target in free space away from q_obs (preferring the
-// candidate that deviates least from the current heading and lies farthest
-// from the obstacle) and a path to it: the straight segment when valid, else a
-// Refine_RRT path. Fails when no candidate is valid.
+// Selects a close, safe target in free space away from q_obs (the candidates
+// `options.preferred` accepts first, then the one that deviates least from the
+// current heading and lies farthest from the obstacle) and a path to it: the
+// straight segment when valid, else a Refine_RRT path. Fails when no candidate
+// is valid.
 Result<EscapeResult> Escape(RrtSolver& solver, const ValidityChecker& checker,
                             const CostModel& cost, const Eigen::Vector3d& q_c, double yaw_c_rad,
                             const Eigen::Vector3d& q_obs, const EscapeOptions& options);
