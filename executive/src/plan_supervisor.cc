@@ -603,6 +603,30 @@ struct PlanSupervisor::Impl {
         .Add("d_obs_m", hit->distance_along_m)
         .Add("t_ttc_s", d.ttc_s)
         .Add("reaction", std::string(planning::ReactionName(d.reaction)));
+    if (m.name == "escape" && micros.size() > 1 && micros[1].kind == Micro::kPlanTo) {
+      // An obstacle on an escape path: the escape target was drawn in space the
+      // map had not seen, and may lie beside or inside the object now seen
+      // (indoor-test1 seed 1 with the 3 m mapping cloud: a target inside the
+      // shelf, which no replan can reach). The escape is dropped: brake, then
+      // plan to the goal queued after it from where the vehicle stops.
+      ++stats.n_brake;
+      ++stats.nr;
+      const double v = last_ref.v_W.norm();
+      log->Emit(t, "brake")
+          .Add("speed_mps", v)
+          .Add("stop_distance_m", v * v / (2 * opt.max_acc_mps2))
+          .Add("escape_dropped", true);
+      micros.pop_front();
+      micros.front().at_vehicle = true;
+      micros.push_front(Hold("hover_after_brake", ControlMode::kHover, 0.5));
+      Micro stop = Hold("brake", ControlMode::kBrake, v / 1.5 + 0.5);
+      stop.at_vehicle = true;
+      micros.push_front(stop);
+      micro_started = false;
+      in_reaction = true;
+      StartMicro(t);
+      return;
+    }
     const Waypoint goal = m.goal;
     const bool cautious = m.cautious;
     Path old_path;
@@ -649,6 +673,16 @@ struct PlanSupervisor::Impl {
       planning::EscapeOptions eo;
       eo.seed = DeriveSeed(opt.seed, fmt::format("escape{}", query++));
       eo.plan_timeout_s = opt.plan_timeout_s;  // one seeded solve; ends long before on this machine
+      // The escape target is random (section 1.2). In a map that keeps unknown
+      // space (vision runs) a target in unknown space may lie beside an object
+      // the camera has not seen: indoor-test2 seed 4 escaped to (1.00, 3.76,
+      // 1.46), 0.3 m from the unseen cabinet, and met it. Targets in cubes the
+      // camera's rays crossed (observed free) come first; when no candidate is
+      // observed, the choice is as before.
+      const auto observed_free = [this](const Eigen::Vector3d& p) {
+        return grid->StateAt(p) == mapping::CellState::kFree;
+      };
+      if (grid->options().initial_state == mapping::CellState::kUnknown) eo.preferred = observed_free;
       const auto t0 = Clock::now();
       auto es = planning::Escape(*solver, *checker, *cost, q_c, last_ref.yaw_rad, hit->q_obs, eo);
       const double wall = Seconds(t0, Clock::now());
@@ -659,6 +693,7 @@ struct PlanSupervisor::Impl {
         ++stats.nr;
         log->Emit(t, "escape")
             .Add("target", fmt::format("{:.2f},{:.2f},{:.2f}", es->target.p.x(), es->target.p.y(), es->target.p.z()))
+            .Add("observed_free", grid->StateAt(es->target.p) == mapping::CellState::kFree)
             .Add("wall_s", wall);
         stats.planned_paths.push_back(es->path);
         // Stop first (the brake controller), then fly the escape path from

@@ -1,0 +1,102 @@
+// The plan supervisor's escape (issue 7, acceptance 3; paper section 1.2) when
+// the escape path itself meets an obstacle: the escape target was drawn in space
+// the map had not seen (vision runs), so it may lie beside or inside the object
+// that now appears. The escape is dropped: the vehicle brakes and plans to the
+// macro-action's goal from where it stops, and reaches it. The simulated
+// vehicle of indoor-test1 and an initially free grid whose obstacles the test
+// sets (SetStates), as the map would receive them.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asv/core/pose.h"
+#include "asv/core/scenario_catalog.h"
+#include "asv/executive/events.h"
+#include "asv/executive/plan_supervisor.h"
+#include "asv/mapping/voxel_grid.h"
+#include "asv/sim/sim_vehicle.h"
+
+namespace asv {
+namespace {
+
+// Centres of the 0.1 m cubes of the box [lo, hi] (metres).
+std::vector<Eigen::Vector3d> BoxCubes(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  std::vector<Eigen::Vector3d> out;
+  for (double x = lo.x() + 0.05; x < hi.x(); x += 0.1)
+    for (double y = lo.y() + 0.05; y < hi.y(); y += 0.1)
+      for (double z = lo.z() + 0.05; z < hi.z(); z += 0.1) out.emplace_back(x, y, z);
+  return out;
+}
+
+const executive::Event* Last(const executive::EventLog& log, const std::string& type) {
+  const executive::Event* e = nullptr;
+  for (const auto& ev : log.events())
+    if (ev.type == type) e = &ev;
+  return e;
+}
+
+TEST(PlanSupervisorEscape, AnObstacleOnTheEscapePathDropsTheEscapeAndTheGoalIsReached) {
+  auto sc = ResolveScenario("indoor-test1");
+  ASSERT_TRUE(sc.ok()) << sc.status().message();
+  const Transform T_start = PoseFromYaw(Eigen::Vector3d(0.4, 2.0, 1.2), 0.0);
+  sim::SimOptions sopt;
+  sopt.disturbances.seed = 3;
+  sim::SimVehicle vehicle(&*sc, sopt, T_start, false);
+  mapping::VoxelGrid grid(mapping::VoxelGridOptions{});
+  executive::EventLog log;
+  executive::PlanSupervisorOptions popt;
+  popt.seed = 5;
+  executive::PlanSupervisor ps(&grid, sc->bounds, &vehicle, &log, popt);
+  executive::MacroAction a;
+  a.id = 1;
+  a.kind = executive::MacroKind::kMoveTo;
+  a.goal = executive::GoalKind::kGoTo;
+  a.args.pose = Waypoint{Eigen::Vector3d(3.4, 2.0, 1.2), 0.0};  // 3 m east along y = 2
+  ps.Start(0, a);
+
+  constexpr SimTimeNs kStep = 10'000'000;  // 100 Hz
+  bool wall_set = false, blocker_set = false;
+  std::optional<executive::MacroResult> result;
+  for (SimTimeNs t = 0; t < SecondsToNs(120.0) && !result; t += kStep) {
+    const Eigen::Vector3d p = vehicle.TrueState().T_W_B.translation();
+    // A wall across the path 0.8 m ahead once the vehicle is under way: with
+    // the monitor's 0.30 m the hit lies about 0.5 m ahead, 1.7 s at 0.3 m/s,
+    // between T_b = 1 s and T_e = 4 s: an escape.
+    if (!wall_set && p.x() > 1.0) {
+      grid.SetStates(BoxCubes(Eigen::Vector3d(p.x() + 0.8, 1.2, 0.0), Eigen::Vector3d(p.x() + 0.9, 2.8, 2.0)),
+                     mapping::CellState::kObstacle);
+      wall_set = true;
+    }
+    // Once the escape flies, an obstacle half-way to its target.
+    const executive::Event* esc = Last(log, "escape");
+    const executive::Event* start = Last(log, "micro_start");
+    if (wall_set && !blocker_set && esc && start && std::get<std::string>(*start->Find("micro")) == "escape") {
+      const std::string target = std::get<std::string>(*esc->Find("target"));
+      Eigen::Vector3d q;
+      ASSERT_EQ(std::sscanf(target.c_str(), "%lf,%lf,%lf", &q.x(), &q.y(), &q.z()), 3) << target;
+      const Eigen::Vector3d mid = 0.5 * (p + q);
+      grid.SetStates(BoxCubes(mid - Eigen::Vector3d::Constant(0.1), mid + Eigen::Vector3d::Constant(0.1)),
+                     mapping::CellState::kObstacle);
+      blocker_set = true;
+    }
+    result = ps.Step(t);
+    // The path monitor runs on map updates, at the camera rate in the loop.
+    if (!result && (t / kStep) % 7 == 0) ps.OnMapUpdated(t);
+    vehicle.StepTo(t + kStep);
+  }
+  ASSERT_TRUE(wall_set);
+  ASSERT_NE(Last(log, "escape"), nullptr) << "the wall should have been met with an escape";
+  ASSERT_TRUE(blocker_set);
+  const executive::Event* brake = Last(log, "brake");
+  ASSERT_NE(brake, nullptr);
+  ASSERT_NE(brake->Find("escape_dropped"), nullptr);
+  ASSERT_TRUE(result.has_value());
+  EXPECT_TRUE(result->success) << result->message;
+  EXPECT_LT((vehicle.TrueState().T_W_B.translation() - a.args.pose.p).norm(), 0.15);
+}
+
+}  // namespace
+}  // namespace asv
