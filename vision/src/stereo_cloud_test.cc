@@ -51,7 +51,7 @@ TEST(StereoCloud, TexturedPlanePointsLieAtTheirTriangulatedDepth) {
 TEST(StereoCloud, PlaneBeyondTheRangeGivesNoPoints) {
   const StereoRig rig = StereoRig::Default();
   cv::Mat left, right;
-  PlanePair(rig, 16, &left, &right);  // z = 5.5 m > max_range_m 4.0
+  PlanePair(rig, 16, &left, &right);  // z = 5.5 m > max_range_m 3.0
   StereoCloudBuilder builder(rig, StereoCloudOptions{});
   auto cloud = builder.Compute(left, right);
   ASSERT_TRUE(cloud.ok());

@@ -46,9 +46,14 @@ struct StereoCloudOptions {
   // Sampling of the disparity image (reduced pixels): one point per cell.
   int grid_step_px = 3;
   // Points outside [min_range_m, max_range_m] of depth are dropped: far points
-  // carry more depth error (z^2 / (f b) per pixel) than a 0.10 m cube.
+  // carry more depth error (z^2 / (f b) per pixel) than a 0.10 m cube. At 3 m a
+  // 0.25 px disparity error is 5 cm (half a cube), at 4 m 9 cm. With 4 m the
+  // closed loop mapped phantom obstacles in front of indoor walls that blocked
+  // the Inspect target pose (indoor-test1 seed 5: a 3-inlier cube 0.30 m from
+  // it; indoor-test2 seed 4: a row of 5 to 18 inliers 0.36 m from it); with
+  // 3 m both missions succeed.
   double min_range_m = 0.3;
-  double max_range_m = 4.0;
+  double max_range_m = 3.0;
 
   Status Validate() const;
 };
