@@ -1,7 +1,7 @@
 // The plan supervisor's escape (issue 7, acceptance 3; paper section 1.2) when
 // the escape path itself meets an obstacle: the escape target was drawn in space
 // the map had not seen (vision runs), so it may lie beside or inside the object
-// that now appears. The escape is dropped: the vehicle brakes and plans to the
+// that now appears, on the escape path or beside its end. The escape is dropped: the vehicle brakes and plans to the
 // macro-action's goal from where it stops, and reaches it. The simulated
 // vehicle of indoor-test1 and an initially free grid whose obstacles the test
 // sets (SetStates), as the map would receive them.
@@ -38,9 +38,24 @@ const executive::Event* Last(const executive::EventLog& log, const std::string& 
   return e;
 }
 
-TEST(PlanSupervisorEscape, AnObstacleOnTheEscapePathDropsTheEscapeAndTheGoalIsReached) {
+// Where the test puts an obstacle once the escape flies.
+enum class Blocker {
+  kOnThePath,          // half-way to the target: the path monitor's hit
+  kBesideTheTarget,    // a cube 0.31 to 0.36 m beyond the target: off the path
+                       // (monitor: 0.30 m), inside the planner's 0.369 m
+};
+
+struct EscapeRun {
+  bool escaped = false;
+  std::string dropped;  // the brake event's escape_dropped reason ("" if none)
+  std::optional<executive::MacroResult> result;
+  double end_error_m = 0.0;
+};
+
+EscapeRun RunEscape(Blocker where) {
+  EscapeRun out;
   auto sc = ResolveScenario("indoor-test1");
-  ASSERT_TRUE(sc.ok()) << sc.status().message();
+  EXPECT_TRUE(sc.ok()) << sc.status().message();
   const Transform T_start = PoseFromYaw(Eigen::Vector3d(0.4, 2.0, 1.2), 0.0);
   sim::SimOptions sopt;
   sopt.disturbances.seed = 3;
@@ -59,8 +74,7 @@ TEST(PlanSupervisorEscape, AnObstacleOnTheEscapePathDropsTheEscapeAndTheGoalIsRe
 
   constexpr SimTimeNs kStep = 10'000'000;  // 100 Hz
   bool wall_set = false, blocker_set = false;
-  std::optional<executive::MacroResult> result;
-  for (SimTimeNs t = 0; t < SecondsToNs(120.0) && !result; t += kStep) {
+  for (SimTimeNs t = 0; t < SecondsToNs(120.0) && !out.result; t += kStep) {
     const Eigen::Vector3d p = vehicle.TrueState().T_W_B.translation();
     // A wall across the path 0.8 m ahead once the vehicle is under way: with
     // the monitor's 0.30 m the hit lies about 0.5 m ahead, 1.7 s at 0.3 m/s,
@@ -70,32 +84,60 @@ TEST(PlanSupervisorEscape, AnObstacleOnTheEscapePathDropsTheEscapeAndTheGoalIsRe
                      mapping::CellState::kObstacle);
       wall_set = true;
     }
-    // Once the escape flies, an obstacle half-way to its target.
     const executive::Event* esc = Last(log, "escape");
     const executive::Event* start = Last(log, "micro_start");
     if (wall_set && !blocker_set && esc && start && std::get<std::string>(*start->Find("micro")) == "escape") {
       const std::string target = std::get<std::string>(*esc->Find("target"));
       Eigen::Vector3d q;
-      ASSERT_EQ(std::sscanf(target.c_str(), "%lf,%lf,%lf", &q.x(), &q.y(), &q.z()), 3) << target;
-      const Eigen::Vector3d mid = 0.5 * (p + q);
-      grid.SetStates(BoxCubes(mid - Eigen::Vector3d::Constant(0.1), mid + Eigen::Vector3d::Constant(0.1)),
+      EXPECT_EQ(std::sscanf(target.c_str(), "%lf,%lf,%lf", &q.x(), &q.y(), &q.z()), 3) << target;
+      Eigen::Vector3d c = 0.5 * (p + q);
+      if (where == Blocker::kBesideTheTarget) {
+        // The first cube beyond the target whose centre lies 0.31 to 0.36 m
+        // from the target's cube centre (the distance field's measure):
+        // outside the monitor's 0.30 m, inside the planner's 0.369 m.
+        const Eigen::Vector3d qc = grid.CubeCenter(grid.CubeIndex(q));
+        for (double off = 0.25; off < 0.45; off += 0.005) {
+          c = grid.CubeCenter(grid.CubeIndex(q + off * (q - p).normalized()));
+          const double d = (c - qc).norm();
+          if (d > 0.31 && d < 0.36) break;
+        }
+      }
+      grid.SetStates(where == Blocker::kOnThePath
+                         ? BoxCubes(c - Eigen::Vector3d::Constant(0.1), c + Eigen::Vector3d::Constant(0.1))
+                         : std::vector<Eigen::Vector3d>{c},
                      mapping::CellState::kObstacle);
       blocker_set = true;
     }
-    result = ps.Step(t);
+    out.result = ps.Step(t);
     // The path monitor runs on map updates, at the camera rate in the loop.
-    if (!result && (t / kStep) % 7 == 0) ps.OnMapUpdated(t);
+    if (!out.result && (t / kStep) % 7 == 0) ps.OnMapUpdated(t);
     vehicle.StepTo(t + kStep);
   }
-  ASSERT_TRUE(wall_set);
-  ASSERT_NE(Last(log, "escape"), nullptr) << "the wall should have been met with an escape";
-  ASSERT_TRUE(blocker_set);
-  const executive::Event* brake = Last(log, "brake");
-  ASSERT_NE(brake, nullptr);
-  ASSERT_NE(brake->Find("escape_dropped"), nullptr);
-  ASSERT_TRUE(result.has_value());
-  EXPECT_TRUE(result->success) << result->message;
-  EXPECT_LT((vehicle.TrueState().T_W_B.translation() - a.args.pose.p).norm(), 0.15);
+  out.escaped = blocker_set;
+  for (const auto& e : log.events()) {
+    if (e.type != "brake") continue;
+    if (const auto* why = e.Find("escape_dropped")) out.dropped = std::get<std::string>(*why);
+  }
+  out.end_error_m = (vehicle.TrueState().T_W_B.translation() - a.args.pose.p).norm();
+  return out;
+}
+
+TEST(PlanSupervisorEscape, AnObstacleOnTheEscapePathDropsTheEscapeAndTheGoalIsReached) {
+  const EscapeRun r = RunEscape(Blocker::kOnThePath);
+  ASSERT_TRUE(r.escaped) << "the wall should have been met with an escape";
+  EXPECT_EQ(r.dropped, "obstacle_on_path");
+  ASSERT_TRUE(r.result.has_value());
+  EXPECT_TRUE(r.result->success) << r.result->message;
+  EXPECT_LT(r.end_error_m, 0.15);  // the supervisor's goal tolerance
+}
+
+TEST(PlanSupervisorEscape, AnObstacleBesideTheEscapeTargetDropsTheEscapeAndTheGoalIsReached) {
+  const EscapeRun r = RunEscape(Blocker::kBesideTheTarget);
+  ASSERT_TRUE(r.escaped) << "the wall should have been met with an escape";
+  EXPECT_EQ(r.dropped, "target_too_close");
+  ASSERT_TRUE(r.result.has_value());
+  EXPECT_TRUE(r.result->success) << r.result->message;
+  EXPECT_LT(r.end_error_m, 0.15);
 }
 
 }  // namespace

@@ -578,6 +578,32 @@ struct PlanSupervisor::Impl {
 
   bool in_reaction = false;
 
+  // The front micro is an escape with the plan to the goal queued after it.
+  bool IsEscapeBeforePlan(const Micro& m) const {
+    return m.name == "escape" && micros.size() > 1 && micros[1].kind == Micro::kPlanTo;
+  }
+
+  // Drops the escape at the front (IsEscapeBeforePlan): brake, hover, then the
+  // queued plan to the goal from where the vehicle stops.
+  void DropEscape(SimTimeNs t, const std::string& why) {
+    ++stats.n_brake;
+    ++stats.nr;
+    const double v = last_ref.v_W.norm();
+    log->Emit(t, "brake")
+        .Add("speed_mps", v)
+        .Add("stop_distance_m", v * v / (2 * opt.max_acc_mps2))
+        .Add("escape_dropped", why);
+    micros.pop_front();
+    micros.front().at_vehicle = true;
+    micros.push_front(Hold("hover_after_brake", ControlMode::kHover, 0.5));
+    Micro stop = Hold("brake", ControlMode::kBrake, v / 1.5 + 0.5);
+    stop.at_vehicle = true;
+    micros.push_front(stop);
+    micro_started = false;
+    in_reaction = true;
+    StartMicro(t);
+  }
+
   // Path monitor + reaction policy (section 1.2).
   void Monitor(SimTimeNs t) {
     if (!action || micros.empty() || !micro_started || !traj) return;
@@ -589,6 +615,15 @@ struct PlanSupervisor::Impl {
     const auto& knots = traj->Knots();
     for (size_t i = static_cast<size_t>(seg) + 1; i < knots.size(); ++i) poly.push_back(knots[i]);
     if (poly.size() < 2) return;
+    // An escape target the map now holds closer to an obstacle than the
+    // planner's clearance is dropped too, before the vehicle gets there: the
+    // monitor's own clearance (0.30 m to cube centres) lets a path end beside
+    // an object (indoor-test1 seed 4: an escape target 0.32 m from the shelf's
+    // cubes, mapped on the way there, and a touch on arrival).
+    if (IsEscapeBeforePlan(m) && grid->DistanceToObstacle(m.goal.p) < checker->required_clearance()) {
+      DropEscape(t, "target_too_close");
+      return;
+    }
     auto hit = grid->FirstObstacleAlong(poly, opt.monitor_clearance_m);
     if (!hit) return;
     // v_mean: the speed along the path now (the reference's), at least the
@@ -603,28 +638,12 @@ struct PlanSupervisor::Impl {
         .Add("d_obs_m", hit->distance_along_m)
         .Add("t_ttc_s", d.ttc_s)
         .Add("reaction", std::string(planning::ReactionName(d.reaction)));
-    if (m.name == "escape" && micros.size() > 1 && micros[1].kind == Micro::kPlanTo) {
+    if (IsEscapeBeforePlan(m)) {
       // An obstacle on an escape path: the escape target was drawn in space the
       // map had not seen, and may lie beside or inside the object now seen
       // (indoor-test1 seed 1 with the 3 m mapping cloud: a target inside the
-      // shelf, which no replan can reach). The escape is dropped: brake, then
-      // plan to the goal queued after it from where the vehicle stops.
-      ++stats.n_brake;
-      ++stats.nr;
-      const double v = last_ref.v_W.norm();
-      log->Emit(t, "brake")
-          .Add("speed_mps", v)
-          .Add("stop_distance_m", v * v / (2 * opt.max_acc_mps2))
-          .Add("escape_dropped", true);
-      micros.pop_front();
-      micros.front().at_vehicle = true;
-      micros.push_front(Hold("hover_after_brake", ControlMode::kHover, 0.5));
-      Micro stop = Hold("brake", ControlMode::kBrake, v / 1.5 + 0.5);
-      stop.at_vehicle = true;
-      micros.push_front(stop);
-      micro_started = false;
-      in_reaction = true;
-      StartMicro(t);
+      // shelf, which no replan can reach). The escape is dropped.
+      DropEscape(t, "obstacle_on_path");
       return;
     }
     const Waypoint goal = m.goal;
