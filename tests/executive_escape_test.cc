@@ -18,6 +18,7 @@
 #include "asv/executive/plan_supervisor.h"
 #include "asv/mapping/voxel_grid.h"
 #include "asv/sim/sim_vehicle.h"
+#include "plan_supervisor_rig.h"
 
 namespace asv {
 namespace {
@@ -54,23 +55,13 @@ struct EscapeRun {
 
 EscapeRun RunEscape(Blocker where) {
   EscapeRun out;
-  auto sc = ResolveScenario("indoor-test1");
-  EXPECT_TRUE(sc.ok()) << sc.status().message();
-  const Transform T_start = PoseFromYaw(Eigen::Vector3d(0.4, 2.0, 1.2), 0.0);
-  sim::SimOptions sopt;
-  sopt.disturbances.seed = 3;
-  sim::SimVehicle vehicle(&*sc, sopt, T_start, false);
-  mapping::VoxelGrid grid(mapping::VoxelGridOptions{});
-  executive::EventLog log;
-  executive::PlanSupervisorOptions popt;
-  popt.seed = 5;
-  executive::PlanSupervisor ps(&grid, sc->bounds, &vehicle, &log, popt);
-  executive::MacroAction a;
-  a.id = 1;
-  a.kind = executive::MacroKind::kMoveTo;
-  a.goal = executive::GoalKind::kGoTo;
-  a.args.pose = Waypoint{Eigen::Vector3d(3.4, 2.0, 1.2), 0.0};  // 3 m east along y = 2
-  ps.Start(0, a);
+  // 3 m east along y = 2.
+  testing::PlanSupervisorRig rig(Eigen::Vector3d(0.4, 2.0, 1.2), Eigen::Vector3d(3.4, 2.0, 1.2));
+  sim::SimVehicle& vehicle = rig.vehicle;
+  mapping::VoxelGrid& grid = rig.grid;
+  executive::PlanSupervisor& ps = *rig.ps;
+  const executive::EventLog& log = rig.log;
+  const executive::MacroAction& a = rig.action;
 
   constexpr SimTimeNs kStep = 10'000'000;  // 100 Hz
   bool wall_set = false, blocker_set = false;

@@ -17,6 +17,7 @@
 #include "asv/executive/plan_supervisor.h"
 #include "asv/mapping/voxel_grid.h"
 #include "asv/sim/sim_vehicle.h"
+#include "plan_supervisor_rig.h"
 
 namespace asv {
 namespace {
@@ -32,23 +33,12 @@ int CountEvents(const executive::EventLog& log, const std::string& type, const s
 }
 
 TEST(PlanSupervisorPoseDegraded, BrakesAndHoversWhileDegradedThenReplansAndReachesTheGoal) {
-  auto sc = ResolveScenario("indoor-test1");
-  ASSERT_TRUE(sc.ok()) << sc.status().message();
-  const Transform T_start = PoseFromYaw(Eigen::Vector3d(0.4, 0.4, 0.5), 0.0);
-  sim::SimOptions sopt;
-  sopt.disturbances.seed = 3;
-  sim::SimVehicle vehicle(&*sc, sopt, T_start, false);
-  mapping::VoxelGrid grid(mapping::VoxelGridOptions{});
-  executive::EventLog log;
-  executive::PlanSupervisorOptions popt;
-  popt.seed = 5;
-  executive::PlanSupervisor ps(&grid, sc->bounds, &vehicle, &log, popt);
-  executive::MacroAction a;
-  a.id = 1;
-  a.kind = executive::MacroKind::kMoveTo;
-  a.goal = executive::GoalKind::kGoTo;
-  a.args.pose = Waypoint{Eigen::Vector3d(2.4, 0.4, 0.5), 0.0};  // 2 m east along y = 0.4
-  ps.Start(0, a);
+  // 2 m east along y = 0.4.
+  testing::PlanSupervisorRig rig(Eigen::Vector3d(0.4, 0.4, 0.5), Eigen::Vector3d(2.4, 0.4, 0.5));
+  sim::SimVehicle& vehicle = rig.vehicle;
+  executive::PlanSupervisor& ps = *rig.ps;
+  const executive::EventLog& log = rig.log;
+  const executive::MacroAction& a = rig.action;
 
   constexpr SimTimeNs kStep = 10'000'000;  // 100 Hz
   const SimTimeNs t_degrade = SecondsToNs(4.0), t_recover = SecondsToNs(9.0);
