@@ -113,22 +113,22 @@ EscapeRun RunEscape(Blocker where) {
   return out;
 }
 
-TEST(PlanSupervisorEscape, AnObstacleOnTheEscapePathDropsTheEscapeAndTheGoalIsReached) {
-  const EscapeRun r = RunEscape(Blocker::kOnThePath);
+// The escape was flown, dropped for `why`, and the goal reached within the
+// supervisor's goal tolerance (0.15 m).
+void ExpectDroppedAndReached(const EscapeRun& r, const std::string& why) {
   ASSERT_TRUE(r.escaped) << "the wall should have been met with an escape";
-  EXPECT_EQ(r.dropped, "obstacle_on_path");
-  ASSERT_TRUE(r.result.has_value());
-  EXPECT_TRUE(r.result->success) << r.result->message;
-  EXPECT_LT(r.end_error_m, 0.15);  // the supervisor's goal tolerance
-}
-
-TEST(PlanSupervisorEscape, AnObstacleBesideTheEscapeTargetDropsTheEscapeAndTheGoalIsReached) {
-  const EscapeRun r = RunEscape(Blocker::kBesideTheTarget);
-  ASSERT_TRUE(r.escaped) << "the wall should have been met with an escape";
-  EXPECT_EQ(r.dropped, "target_too_close");
+  EXPECT_EQ(r.dropped, why);
   ASSERT_TRUE(r.result.has_value());
   EXPECT_TRUE(r.result->success) << r.result->message;
   EXPECT_LT(r.end_error_m, 0.15);
+}
+
+TEST(PlanSupervisorEscape, AnObstacleOnTheEscapePathDropsTheEscapeAndTheGoalIsReached) {
+  ExpectDroppedAndReached(RunEscape(Blocker::kOnThePath), "obstacle_on_path");
+}
+
+TEST(PlanSupervisorEscape, AnObstacleBesideTheEscapeTargetDropsTheEscapeAndTheGoalIsReached) {
+  ExpectDroppedAndReached(RunEscape(Blocker::kBesideTheTarget), "target_too_close");
 }
 
 }  // namespace

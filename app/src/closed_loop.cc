@@ -361,7 +361,7 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   std::vector<Eigen::Vector3d> executed;
   std::vector<double> vo_ms;
   std::int64_t vision_frame = 0;  // frames the vision worker processed (worker only)
-  std::vector<double> cloud_ms, insert_ms;  // vision worker: mapping cloud, map insertion (ms per frame)
+  double cloud_s = 0.0, insert_s = 0.0;  // vision worker: wall seconds of the mapping cloud, map insertion
   double min_clearance = std::numeric_limits<double>::infinity();
   std::int64_t frame = 0;
   std::optional<vision::PoseSourceInput> prev_frame;
@@ -425,13 +425,13 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
                   const Transform T_W_C = r->T_W_B * rig.T_B_C0;
                   points.reserve(points.size() + cloud->points_C.size());
                   for (const Eigen::Vector3d& p : cloud->points_C) points.push_back(T_W_C * p);
-                  cloud_ms.push_back(cloud->time_ms);
+                  cloud_s += cloud->time_ms / 1e3;
                 }
               }
               if (!points.empty()) {
                 const auto i0 = Clock::now();
                 grid.InsertPoints(points, r->camera_origin_W, r->t_ns, odometer);
-                insert_ms.push_back(1e3 * Seconds(i0, Clock::now()));
+                insert_s += Seconds(i0, Clock::now());
               }
             }
             ++vision_frame;
@@ -643,9 +643,6 @@ Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
     rec.status = "failed: " + (stop_reason.empty() ? std::string("mission not completed") : stop_reason);
   }
   rec.n_events = log.events().size();
-  double cloud_s = 0.0, insert_s = 0.0;
-  for (double ms : cloud_ms) cloud_s += ms / 1e3;
-  for (double ms : insert_ms) insert_s += ms / 1e3;
   rec.stage_wall_s = {{"render", stage.render},       {"vision_wait", stage.wait}, {"vision_worker", stage.worker},
                       {"vision_worker_cloud", cloud_s}, {"vision_worker_insert", insert_s},
                       {"oracle_map", stage.map},      {"monitor", stage.monitor},  {"executive", stage.executive},

@@ -583,6 +583,22 @@ struct PlanSupervisor::Impl {
     return m.name == "escape" && micros.size() > 1 && micros[1].kind == Micro::kPlanTo;
   }
 
+  // Brake on the current heading, hover where the vehicle stopped, then the
+  // micro-action the caller left at the front (a plan to the goal). The
+  // vehicle's brake controller decelerates on its own (sim: constant
+  // deceleration, then holds); allow v / a_brake plus half a second.
+  void BrakeThenHover(SimTimeNs t) {
+    const double v = last_ref.v_W.norm();
+    micros.push_front(Hold("hover_after_brake", ControlMode::kHover, 0.5));
+    micros.front().at_vehicle = true;
+    Micro stop = Hold("brake", ControlMode::kBrake, v / 1.5 + 0.5);
+    stop.at_vehicle = true;
+    micros.push_front(stop);
+    micro_started = false;
+    in_reaction = true;
+    StartMicro(t);
+  }
+
   // Drops the escape at the front (IsEscapeBeforePlan): brake, hover, then the
   // queued plan to the goal from where the vehicle stops.
   void DropEscape(SimTimeNs t, const std::string& why) {
@@ -594,14 +610,7 @@ struct PlanSupervisor::Impl {
         .Add("stop_distance_m", v * v / (2 * opt.max_acc_mps2))
         .Add("escape_dropped", why);
     micros.pop_front();
-    micros.front().at_vehicle = true;
-    micros.push_front(Hold("hover_after_brake", ControlMode::kHover, 0.5));
-    Micro stop = Hold("brake", ControlMode::kBrake, v / 1.5 + 0.5);
-    stop.at_vehicle = true;
-    micros.push_front(stop);
-    micro_started = false;
-    in_reaction = true;
-    StartMicro(t);
+    BrakeThenHover(t);
   }
 
   // Path monitor + reaction policy (section 1.2).
@@ -747,17 +756,7 @@ struct PlanSupervisor::Impl {
     log->Emit(t, "brake").Add("speed_mps", v).Add("stop_distance_m", d_stop);
     micros.pop_front();
     micros.push_front(PlanTo(goal, cautious));
-    micros.push_front(Hold("hover_after_brake", ControlMode::kHover, 0.5));
-    // The vehicle's brake controller decelerates on its own (sim: constant
-    // deceleration, then holds); allow v / a_brake plus half a second, then
-    // hover where it stopped.
-    Micro stop = Hold("brake", ControlMode::kBrake, v / 1.5 + 0.5);
-    stop.at_vehicle = true;
-    micros.front().at_vehicle = true;
-    micros.push_front(stop);
-    micro_started = false;
-    in_reaction = true;
-    StartMicro(t);
+    BrakeThenHover(t);
   }
 
   // Whether the front micro-action is one a degraded pose suspends: flights
@@ -827,8 +826,7 @@ struct PlanSupervisor::Impl {
         // it starts from here.
         const Waypoint goal = m.goal;
         const bool cautious = m.cautious;
-        const bool escape = m.name == "escape" && micros.size() > 1 && micros[1].kind == Micro::kPlanTo;
-        if (escape) {
+        if (IsEscapeBeforePlan(m)) {
           micros.pop_front();
         } else {
           micros.front() = PlanTo(goal, cautious);
