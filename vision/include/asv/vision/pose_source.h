@@ -17,6 +17,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "asv/core/camera.h"
+#include "asv/core/imu.h"
 #include "asv/core/pose.h"
 #include "asv/core/random.h"
 #include "asv/core/status.h"
@@ -32,6 +33,9 @@ struct PoseSourceInput {
   SimTimeNs t_ns = 0;
   cv::Mat left, right;
   std::optional<Transform> T_W_B_true;  // needed by the mocap source
+  // IMU samples with t in (previous frame's t_ns, t_ns], oldest first; empty
+  // without an IMU. A visual-inertial source propagates its filter with them.
+  std::vector<ImuSample> imu;
 };
 
 struct MatchStatistics {
