@@ -100,6 +100,7 @@ const char* ToString(OdometryMode m) {
     case OdometryMode::kInitialised: return "initialised";
     case OdometryMode::kTracked: return "tracked";
     case OdometryMode::kRelocalised: return "relocalised";
+    case OdometryMode::kReinitialised: return "reinitialised";
     case OdometryMode::kLost: return "lost";
   }
   return "unknown";
@@ -460,7 +461,7 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
         if (p) step.inlier_points_C.push_back(*p);
       }
       make_keyframe();
-      step.mode = OdometryMode::kInitialised;
+      step.mode = OdometryMode::kReinitialised;
       // The prediction for the next frame continues from this one. A second
       // re-initialisation in a row means the velocity itself is wrong (it
       // would reject every correct estimate): it stops gating until measured

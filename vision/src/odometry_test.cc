@@ -92,7 +92,7 @@ TEST(StereoOdometry, TracksLateralMotionAndReinitialisesOnAnUnrelatedScene) {
   const auto [lb, rb] = Frame(scene_b, 0);
   auto s = vo.Process(lb, rb);
   ASSERT_TRUE(s.ok());
-  EXPECT_EQ(s->mode, OdometryMode::kInitialised) << s->egomotion.message;
+  EXPECT_EQ(s->mode, OdometryMode::kReinitialised) << s->egomotion.message;
   EXPECT_TRUE(s->new_keyframe);
   EXPECT_FALSE(s->inlier_points_C.empty());
   // And the odometry tracks in the new scene from there.

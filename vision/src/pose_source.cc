@@ -76,6 +76,7 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
   const Transform& T_B_C = rig_.T_B_C0;
   switch (step.mode) {
     case OdometryMode::kInitialised:
+    case OdometryMode::kReinitialised:
       // The first usable frame: the pose is the filter's (the initial pose, or a
       // prediction when earlier frames were unusable).
       out.degraded = !first;

@@ -136,12 +136,18 @@ struct OdometryOptions {
   Status Validate() const;
 };
 
+// What Process made of one frame. kInitialised and kReinitialised both start
+// a new keyframe without a motion estimate; only kReinitialised is a failure.
 enum class OdometryMode {
-  kInitialised,   // first usable frame, or a textured frame that could not be
-                  // related to the keyframe: it became the keyframe, no motion
-  kTracked,       // circular matching against the keyframe
-  kRelocalised,   // descriptor matching against the keyframe after tracking failed
-  kLost,          // neither worked (blank, textureless or unrelated frame)
+  kInitialised,    // the first usable frame (at construction or after
+                   // DropKeyframe): it became the keyframe, no motion
+  kTracked,        // circular matching against the keyframe gave the motion
+  kRelocalised,    // descriptor matching against the keyframe gave the motion
+                   // after tracking failed
+  kReinitialised,  // a textured frame that neither tracking nor relocalisation
+                   // related to the keyframe: it became the new keyframe, no
+                   // motion. A VO failure (the chain of motions is broken).
+  kLost,           // no motion and no new keyframe (blank, textureless frame)
 };
 const char* ToString(OdometryMode m);
 
