@@ -41,12 +41,13 @@ double Teleman::HullDistance(const Eigen::Vector3d& p_W, double yaw_rad) const {
 }
 
 bool Teleman::PoseClear(const Eigen::Vector3d& p_W, double yaw_rad) const {
+  if (options_.bounds && !options_.bounds->Contains(p_W)) return false;
   return HullDistance(p_W, yaw_rad) >= options_.md_m + 0.5 * map_->resolution();
 }
 
 const Reference& Teleman::Step(const TeleopCommand& cmd, double dt_s) {
   Eigen::Vector3d v(cmd.vx, cmd.vy, 0.0);
-  v = Eigen::AngleAxisd(ref_.yaw_rad, Eigen::Vector3d::UnitZ()) * v;
+  if (options_.frame == TeleopFrame::kBodyYaw) v = Eigen::AngleAxisd(ref_.yaw_rad, Eigen::Vector3d::UnitZ()) * v;
   v.z() = cmd.vz;
   if (v.norm() > options_.max_speed_mps) v *= options_.max_speed_mps / v.norm();
   const double w = std::clamp(cmd.yaw_rate, -options_.max_yaw_rate, options_.max_yaw_rate);

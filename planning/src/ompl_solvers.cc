@@ -169,6 +169,7 @@ class OmplSolver final : public RrtSolver {
 
 std::unique_ptr<RrtSolver> MakeOmplSolver(PlannerType type, const ValidityChecker* checker,
                                           const RrtOptions& options) {
+  ASV_CHECK(options.Validate().ok(), options.Validate().message());
   return std::make_unique<OmplSolver>(type, checker, options);
 }
 

@@ -24,6 +24,42 @@ Status ReactionOptions::Validate() const {
   return Status::Ok();
 }
 
+Status RepTimeEstimator::Options::Validate() const {
+  if (window < 1 || !(safety_factor > 0.0) || !(min_s > 0.0 && max_s >= min_s) ||
+      !(initial_s >= min_s && initial_s <= max_s)) {
+    return Status::InvalidInput("estimatedRepTime: window >= 1, factor > 0, 0 < min <= initial <= max required");
+  }
+  return Status::Ok();
+}
+
+RepTimeEstimator::RepTimeEstimator(const Options& options) : options_(options) {
+  ASV_CHECK(options_.Validate().ok(), options_.Validate().message());
+}
+
+Status DeviationOptions::Validate() const {
+  if (!(max_range_m > 0.0)) return Status::InvalidInput("deviation: maxRange must be > 0");
+  return Status::Ok();
+}
+
+Status ThresholdOptions::Validate() const {
+  if (!(base_slack >= 0.0) || !(urgency_slack >= 0.0)) return Status::InvalidInput("threshold: slacks must be >= 0");
+  return Status::Ok();
+}
+
+Status ReplanOptions::Validate() const {
+  ASV_RETURN_IF_ERROR(deviation.Validate());
+  ASV_RETURN_IF_ERROR(threshold.Validate());
+  return refine.Validate();
+}
+
+Status EscapeOptions::Validate() const {
+  if (!(min_radius_m > 0.0 && max_radius_m >= min_radius_m) || candidates < 1 || !(min_obstacle_distance_m >= 0.0) ||
+      !(target_margin_m >= 0.0) || !(plan_timeout_s > 0.0)) {
+    return Status::InvalidInput("escape: 0 < min radius <= max radius, candidates >= 1, margins >= 0, timeout > 0");
+  }
+  return Status::Ok();
+}
+
 ReactionDecision DecideReaction(double d_obs_m, double v_mean_mps, const ReactionOptions& o) {
   ReactionDecision d;
   d.ttc_s = v_mean_mps > 0.0 ? std::max(0.0, d_obs_m) / v_mean_mps
@@ -154,6 +190,7 @@ Result<ReplanResult> Replan(RrtSolver& solver, const ValidityChecker& checker,
                             const Path& path_old, const Eigen::Vector3d& q_obs, double t_ttc_s,
                             double v_mean_mps, const ReplanOptions& options,
                             const StopCondition& cancel) {
+  ASV_RETURN_IF_ERROR(options.Validate());
   ReplanResult out;
   out.t_rp_s = estimator.Estimate();
   auto dev = SelectDeviationWaypoint(q_c, q_obs, path_old, out.t_rp_s, v_mean_mps, options.deviation);
@@ -188,6 +225,7 @@ Result<ReplanResult> Replan(RrtSolver& solver, const ValidityChecker& checker,
 Result<EscapeResult> Escape(RrtSolver& solver, const ValidityChecker& checker,
                             const CostModel& cost, const Eigen::Vector3d& q_c, double yaw_c_rad,
                             const Eigen::Vector3d& q_obs, const EscapeOptions& options) {
+  ASV_RETURN_IF_ERROR(options.Validate());
   RandomStream rng(options.seed);
   const Eigen::Vector3d heading(std::cos(yaw_c_rad), std::sin(yaw_c_rad), 0.0);
   struct Candidate {

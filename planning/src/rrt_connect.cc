@@ -228,8 +228,14 @@ class RrtConnectSolver final : public RrtSolver {
 
 }  // namespace
 
+Status RrtOptions::Validate() const {
+  if (!(range_m >= 0.0) || max_nodes < 2) return Status::InvalidInput("rrt: range >= 0 (0: automatic) and max_nodes >= 2");
+  return Status::Ok();
+}
+
 std::unique_ptr<RrtSolver> MakeRrtConnectSolver(const ValidityChecker* checker,
                                                 const RrtOptions& options) {
+  ASV_CHECK(options.Validate().ok(), options.Validate().message());
   return std::make_unique<RrtConnectSolver>(checker, options);
 }
 

@@ -16,10 +16,15 @@ const char* ScenarioMapKindName(ScenarioMapKind k) {
   return "auto";
 }
 
-Result<ScenarioMap> BuildScenarioMap(const Scenario& scenario, const ScenarioMapOptions& options) {
-  if (!(options.resolution_m > 0.0) || !(options.max_distance_m > 0.0)) {
-    return Status::InvalidInput("map resolution and max distance must be > 0");
+Status ScenarioMapOptions::Validate() const {
+  if (!(resolution_m > 0.0) || !(max_distance_m > 0.0) || !(max_grid_cubes > 0.0)) {
+    return Status::InvalidInput("map resolution, max distance and grid-cube limit must be > 0");
   }
+  return Status::Ok();
+}
+
+Result<ScenarioMap> BuildScenarioMap(const Scenario& scenario, const ScenarioMapOptions& options) {
+  ASV_RETURN_IF_ERROR(options.Validate());
   const auto t0 = std::chrono::steady_clock::now();
   ScenarioMap out;
   out.kind = options.kind;

@@ -29,7 +29,9 @@
 #include <Eigen/Core>
 
 #include "asv/core/geometry.h"
+#include "asv/core/status.h"
 #include "asv/core/time.h"
+#include "asv/core/vehicle_body.h"
 #include "asv/core/vehicle_interface.h"
 #include "asv/core/waypoint.h"
 #include "asv/executive/events.h"
@@ -49,9 +51,9 @@ struct PlanSupervisorOptions {
   // Path planning budget per query (wall clock) and bound on solves (determinism).
   double plan_timeout_s = 2.0;
   int plan_max_solves = 3;
-  // Bounding-sphere radius of the 0.50 x 0.50 x 0.20 m body; it already keeps
-  // 0.117 m more than the 0.25 m half-width horizontally.
-  double vehicle_radius_m = 0.367;
+  // Bounding-sphere radius of the body box; it already keeps 0.117 m more than
+  // the 0.25 m half-width horizontally.
+  double vehicle_radius_m = kVehicleRadiusM;
   // Free-flight clearance beyond the radius. 0: the paper's indoor target
   // (3.80, 3.50, 0.50) lies 0.50 m from the east wall and the floor, and the
   // map's cube-centre distance there is 0.40 m, so any margin would make the
@@ -63,8 +65,12 @@ struct PlanSupervisorOptions {
   // of sampling slack, below the planner's clearance so a path planned on the
   // same map is not flagged by sampling differences.
   double monitor_clearance_m = 0.30;
-  // Algorithm 2's t_rp (estimatedRepTime), simulated seconds; fixed, see plan_supervisor.cc.
+  // Algorithm 2's t_rp (estimatedRepTime), simulated seconds; fixed so that
+  // runs repeat (the simulated vehicle does not move while the planner runs).
   double replan_time_s = 0.5;
+  // The vehicle's brake controller: constant deceleration (m/s^2) until at
+  // rest; a brake is given v / brake_decel_mps2 + 0.5 s.
+  double brake_decel_mps2 = 1.5;
   double brake_time_s = 1.0;   // T_b
   double escape_time_s = 4.0;  // T_e
   double goal_tolerance_m = 0.15;
@@ -80,9 +86,17 @@ struct PlanSupervisorOptions {
   Status Validate() const;
 };
 
+enum class MacroStatus {
+  kSucceeded,  // every micro-action ended well
+  kFailed,     // a micro-action failed after its retry (message: which and why)
+};
+const char* MacroStatusName(MacroStatus s);
+
+// The result of one macro-action.
 struct MacroResult {
   int action_id = 0;
-  bool success = false;
+  MacroStatus status = MacroStatus::kFailed;
+  bool success = false;  // status == kSucceeded
   std::string message;
 };
 
@@ -136,6 +150,12 @@ class PlanSupervisor {
   std::optional<MacroResult> Step(SimTimeNs t);
 
   bool busy() const;
+  // The minimum distance md (from the segment constraints cst, section 1.2)
+  // the hull must keep from obstacles now, metres: that of the trajectory
+  // segment being flown in free-flight or approach mode, and of the last such
+  // segment while holding (hover, brake) after it; negative when none applies
+  // (take-off, landing, landed, contact primitives, docked, sliding, teleoperation).
+  double required_clearance_m() const;
   const SupervisorStats& stats() const;
   // The path being flown (for drawing), empty when none.
   Path current_path() const;

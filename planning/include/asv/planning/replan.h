@@ -52,9 +52,11 @@ class RepTimeEstimator {
     double min_s = 0.005;
     double max_s = 2.0;
     double initial_s = 0.05;
+    Status Validate() const;
   };
   RepTimeEstimator() : RepTimeEstimator(Options{}) {}
-  explicit RepTimeEstimator(const Options& options) : options_(options) {}
+  // Precondition: options.Validate().ok().
+  explicit RepTimeEstimator(const Options& options);
   // Records the wall-clock time one planning call took until it had a usable
   // (exact) path: its time to first solution, seconds.
   void Record(double seconds);
@@ -88,6 +90,7 @@ struct DeviationPoint {
 
 struct DeviationOptions {
   double max_range_m = 1.0;  // maxRange: the range kept from q_obs
+  Status Validate() const;
 };
 
 // selectDeviationWP(q_c, q_obs, path_old, t_rp), as the paper describes it: q_rp
@@ -109,6 +112,7 @@ Result<DeviationPoint> SelectDeviationWaypoint(const Eigen::Vector3d& q_c,
 struct ThresholdOptions {
   double base_slack = 0.05;
   double urgency_slack = 0.5;
+  Status Validate() const;
 };
 double SetThreshold(const CostModel& cost, const Eigen::Vector3d& wp_rp,
                     const Eigen::Vector3d& q_goal, double t_rp_s, double t_ttc_s,
@@ -118,6 +122,7 @@ struct ReplanOptions {
   DeviationOptions deviation;
   ThresholdOptions threshold;
   RefineOptions refine;
+  Status Validate() const;
 };
 
 struct ReplanResult {
@@ -156,6 +161,7 @@ struct EscapeOptions {
   // their score: e.g. targets in cubes observed free, so that a map that keeps
   // unknown space retreats into space the camera has seen.
   std::function<bool(const Eigen::Vector3d&)> preferred;
+  Status Validate() const;
 };
 
 struct EscapeResult {

@@ -48,6 +48,7 @@ struct RrtOptions {
   bool try_direct = true;
   // Upper bound on tree nodes (memory bound); the solve stops partial beyond it.
   int max_nodes = 200000;
+  Status Validate() const;
 };
 
 class RrtSolver {

@@ -30,6 +30,7 @@ struct ScenarioMapOptions {
   // at 0.1 m is 5e8; the grid stores only the surfaces and their distance halo
   // inside the bounds, about 460 MB and a few seconds for the plant).
   double max_grid_cubes = 2e9;
+  Status Validate() const;
 };
 
 struct ScenarioMap {

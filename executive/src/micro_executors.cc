@@ -1,0 +1,206 @@
+#include "micro_executors.h"
+
+#include <array>
+
+#include <fmt/format.h>
+
+namespace asv::executive {
+
+namespace {
+
+// Common start of the kinds that switch the vehicle's mode themselves.
+MicroOutcome SwitchAndLog(SupervisorContext& ctx, SimTimeNs t, const MicroSpec& m) {
+  Status st = ctx.SwitchMode(t, m.mode);
+  if (!st.ok()) {
+    return {MicroStatus::kFailed,
+            fmt::format("{}: controller mode {} refused: {}", m.name, ControlModeName(m.mode), st.message())};
+  }
+  ctx.log->Emit(t, "micro_start").Add("micro", m.name).Add("mode", std::string(ControlModeName(m.mode)));
+  ctx.ClearTrajectory();
+  return {MicroStatus::kRunning, {}};
+}
+
+double Elapsed(const SupervisorContext& ctx, SimTimeNs t) { return NsToSeconds(t - ctx.micro_t0); }
+
+class HoldExecutor final : public MicroExecutor {
+ public:
+  MicroOutcome Start(SupervisorContext& ctx, SimTimeNs t) const override {
+    const MicroSpec& m = ctx.micros.front();
+    MicroOutcome o = SwitchAndLog(ctx, t, m);
+    if (o.status != MicroStatus::kRunning) return o;
+    ctx.hold_pose = (ctx.have_ref && !m.at_vehicle) ? Waypoint{ctx.last_ref.p_W, ctx.last_ref.yaw_rad} : ctx.Pose();
+    if (m.at_vehicle) ctx.RestAt(ctx.hold_pose);
+    return o;
+  }
+  MicroOutcome Step(SupervisorContext& ctx, SimTimeNs t) const override {
+    const MicroSpec& m = ctx.micros.front();
+    ctx.SendHold(m.contact_force_N);
+    if (Elapsed(ctx, t) + 1e-9 < m.hold_s) return {MicroStatus::kRunning, {}};
+    ctx.log->Emit(t, "micro_end").Add("micro", m.name).Add("ok", true);
+    return {MicroStatus::kDone, {}};
+  }
+};
+
+class TrajectoryExecutor final : public MicroExecutor {
+ public:
+  MicroOutcome Start(SupervisorContext& ctx, SimTimeNs t) const override {
+    MicroSpec& m = ctx.micros.front();
+    MicroOutcome o = SwitchAndLog(ctx, t, m);
+    if (o.status != MicroStatus::kRunning) return o;
+    planning::TrajectoryOptions to;
+    to.max_speed_mps = m.speed_mps;
+    to.max_acc_mps2 = ctx.opt.max_acc_mps2;
+    to.max_yaw_rate = ctx.opt.max_yaw_rate;
+    const auto t0 = WallClock::now();
+    const planning::TrajectoryStart start = ctx.CurrentStart(m.from_motion);
+    auto built = planning::QuinticTrajectory::Build(m.points, m.yaws, {}, to, start);
+    ctx.stats.tm_s += WallSeconds(t0, WallClock::now());
+    if (!built.ok()) {
+      // A trajectory to where the vehicle already is: nothing to fly.
+      if ((m.points.back() - start.p_W).norm() < 1e-3) {
+        ctx.hold_pose = Waypoint{m.points.back(), m.yaws.back()};
+        m = HoldMicro(m.name, m.mode, 0.0, m.contact_force_N);
+        return o;
+      }
+      return {MicroStatus::kFailed, m.name + ": trajectory generation failed: " + built.status().message()};
+    }
+    ctx.traj = *built;
+    ctx.traj_path.push_back(Waypoint{start.p_W, start.yaw_rad});
+    for (size_t i = 0; i < m.points.size(); ++i) ctx.traj_path.push_back(Waypoint{m.points[i], m.yaws[i]});
+    if (m.mode == ControlMode::kFreeFlight || m.mode == ControlMode::kApproach) {
+      ctx.stats.moved = true;
+      planning::ConstraintOptions co;
+      co.speed_min_mps = ctx.opt.speed_min_mps;
+      co.speed_max_mps = ctx.opt.speed_max_mps;
+      Path knots;
+      for (const auto& k : ctx.traj->Knots()) knots.push_back(Waypoint{k, 0.0});
+      ctx.traj_cst = planning::ComputeSegmentConstraints(knots, *ctx.checker, co);
+    }
+    if (m.monitored) ctx.stats.moved = true;
+    return o;
+  }
+  MicroOutcome Step(SupervisorContext& ctx, SimTimeNs t) const override {
+    const MicroSpec& m = ctx.micros.front();
+    const double te = Elapsed(ctx, t);
+    Reference r = ctx.traj->Sample(te);
+    r.contact_force_N = m.contact_force_N;
+    ctx.vehicle->SendReference(r);
+    ctx.last_ref = r;
+    ctx.have_ref = true;
+    if (te < ctx.traj->Duration()) return {MicroStatus::kRunning, {}};
+    const double err = (ctx.State().T_W_B.translation() - r.p_W).norm();
+    const bool contact_mode = m.mode == ControlMode::kDocked || m.mode == ControlMode::kSlide;
+    if (err <= ctx.opt.goal_tolerance_m || contact_mode) {
+      ctx.log->Emit(t, "micro_end").Add("micro", m.name).Add("ok", true).Add("error_m", err);
+      ctx.hold_pose = Waypoint{r.p_W, r.yaw_rad};
+      return {MicroStatus::kDone, {}};
+    }
+    if (te > ctx.traj->Duration() + ctx.opt.settle_timeout_s) {
+      ctx.log->Emit(t, "micro_end").Add("micro", m.name).Add("ok", false).Add("error_m", err);
+      return {MicroStatus::kFailed,
+              fmt::format("{}: {:.2f} m from the end of its trajectory after settling", m.name, err)};
+    }
+    return {MicroStatus::kRunning, {}};
+  }
+};
+
+// Plans a path and puts the flight along it in its own place; a start closer
+// to an obstacle than the planner's clearance is backed off from first.
+class PlanToExecutor final : public MicroExecutor {
+ public:
+  MicroOutcome Start(SupervisorContext& ctx, SimTimeNs t) const override {
+    MicroSpec& m = ctx.micros.front();
+    const Waypoint from = ctx.RefPose();
+    if (!m.backed_off) {
+      if (const auto q = ctx.BackOffTarget(from.p)) {
+        // Fly straight out of the obstacles' clearance first (slowly, on the
+        // heading it has), then plan from there.
+        m.backed_off = true;
+        ctx.log->Emit(t, "back_off")
+            .Add("from", fmt::format("{:.2f},{:.2f},{:.2f}", from.p.x(), from.p.y(), from.p.z()))
+            .Add("to", fmt::format("{:.2f},{:.2f},{:.2f}", q->x(), q->y(), q->z()))
+            .Add("clearance_m", ctx.grid->DistanceToObstacle(from.p));
+        ctx.micros.push_front(
+            StraightMicro("back_off", ControlMode::kFreeFlight, *q, from.yaw_rad, ctx.opt.speed_min_mps));
+        return {MicroStatus::kReplaced, {}};
+      }
+    }
+    double wall = 0;
+    auto path = ctx.PlanPath(t, from, m.goal, m.cautious, m.attempts, &wall);
+    if (!ctx.stats.moved) ctx.stats.tp_s += wall;
+    else if (ctx.in_reaction) ctx.stats.tr_s += wall;
+    if (!path.ok()) {
+      if (m.attempts > 0) return {MicroStatus::kFailed, path.status().message()};
+      // Ask the path planner for another path (fresh seed, larger budget).
+      ++m.attempts;
+      ctx.log->Emit(t, "micro_retry").Add("micro", m.name).Add("reason", path.status().message());
+      return {MicroStatus::kReplaced, {}};
+    }
+    ctx.stats.planned_paths.push_back(*path);
+    const double speed = m.cautious ? ctx.opt.speed_min_mps : ctx.opt.speed_max_mps;
+    MicroSpec follow = FollowPathMicro(*path, m.goal, m.cautious, speed);
+    ctx.in_reaction = false;
+    m = follow;
+    return {MicroStatus::kReplaced, {}};
+  }
+  MicroOutcome Step(SupervisorContext&, SimTimeNs) const override {
+    // Start always replaces a plan with its flight (or fails).
+    return {MicroStatus::kFailed, "plan_path stepped before it was planned"};
+  }
+};
+
+class PrimitiveExecutor final : public MicroExecutor {
+ public:
+  MicroOutcome Start(SupervisorContext& ctx, SimTimeNs t) const override {
+    const MicroSpec& m = ctx.micros.front();
+    const ControlMode before = ctx.State().mode;
+    ctx.cm.Reset(before);
+    const Status ps = ctx.prim.Start(m.primitive, t);
+    ctx.LogModeChange(t, before);
+    if (!ps.ok()) return {MicroStatus::kFailed, fmt::format("{}: {}", m.name, ps.message())};
+    ctx.log->Emit(t, "micro_start").Add("micro", m.name).Add("mode", std::string(ControlModeName(ctx.cm.mode())));
+    ctx.ClearTrajectory();
+    return {MicroStatus::kRunning, {}};
+  }
+  MicroOutcome Step(SupervisorContext& ctx, SimTimeNs t) const override {
+    const MicroSpec& m = ctx.micros.front();
+    const ControlMode before = ctx.State().mode;
+    const PrimitiveStatus ps = ctx.prim.Step(t);
+    ctx.LogModeChange(t, before);
+    ctx.last_ref = ctx.prim.last_reference();
+    ctx.have_ref = true;
+    if (ps.state == PrimitiveState::kRunning) return {MicroStatus::kRunning, {}};
+    const bool ok = ps.state == PrimitiveState::kSucceeded;
+    ctx.log->Emit(t, "micro_end").Add("micro", m.name).Add("ok", ok).Add("message", ps.reason);
+    if (!ok) return {MicroStatus::kFailed, ps.reason};
+    // Hold where the primitive ended, at rest (its last reference).
+    ctx.last_ref.v_W.setZero();
+    ctx.last_ref.a_W.setZero();
+    ctx.last_ref.yaw_rate = 0.0;
+    ctx.hold_pose = Waypoint{ctx.last_ref.p_W, ctx.last_ref.yaw_rad};
+    return {MicroStatus::kDone, {}};
+  }
+};
+
+}  // namespace
+
+const char* MicroStatusName(MicroStatus s) {
+  switch (s) {
+    case MicroStatus::kRunning: return "running";
+    case MicroStatus::kDone: return "done";
+    case MicroStatus::kReplaced: return "replaced";
+    case MicroStatus::kFailed: return "failed";
+  }
+  return "?";
+}
+
+const MicroExecutor& ExecutorFor(MicroKind kind) {
+  static const TrajectoryExecutor trajectory;
+  static const HoldExecutor hold;
+  static const PlanToExecutor plan_to;
+  static const PrimitiveExecutor primitive;
+  static const std::array<const MicroExecutor*, kMicroKindCount> table = {&trajectory, &hold, &plan_to, &primitive};
+  return *table[static_cast<int>(kind)];
+}
+
+}  // namespace asv::executive

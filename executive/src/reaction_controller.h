@@ -1,0 +1,95 @@
+// The plan supervisor's reactions (paper section 1.2, Fig. 4 and Algorithm 2;
+// section 1.4 for the path monitor and teleoperation): what the executive does
+// when the map shows an obstacle on the path being flown (the path monitor's
+// q_obs, d_obs; planning's DecideReaction: brake within T_b, escape within
+// T_e, replan beyond), when the pose estimate degrades and recovers, and while
+// the operator teleoperates (Teleman checks the commands against the map).
+// Braking uses the vehicle's brake controller; the time it is given to stop is
+// v / brake_decel + brake_settle_s. Single-threaded; acts on the supervisor's
+// context, whose queue edits the supervisor applies.
+// World frame W, metres, seconds, radians.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "asv/core/status.h"
+#include "asv/core/time.h"
+#include "asv/executive/path_monitor.h"
+#include "asv/executive/teleop.h"
+#include "asv/planning/replan.h"
+#include "supervisor_context.h"
+
+namespace asv::executive {
+
+struct ReactionControllerOptions {
+  PathMonitorOptions monitor;
+  planning::ReactionOptions policy;  // T_b, T_e
+  // Algorithm 2's t_rp (estimatedRepTime) as a fixed simulated budget: the
+  // simulated vehicle does not move while the planner runs, so a measured
+  // wall-clock estimate would only make runs unrepeatable.
+  double replan_time_s = 0.5;
+  double brake_decel_mps2 = 1.5;  // the vehicle's brake deceleration
+  double brake_settle_s = 0.5;    // allowed beyond v / brake_decel to come to rest
+  double hover_after_brake_s = 0.5;
+  TelemanOptions teleop;
+  Status Validate() const;
+};
+
+class ReactionController {
+ public:
+  // `ctx` must outlive the controller. Precondition: options.Validate().ok().
+  ReactionController(SupervisorContext* ctx, const ReactionControllerOptions& options);
+
+  // Path monitor after a map update: the reaction to an obstacle on the
+  // remaining path of a monitored flight to a goal (or to an escape target
+  // the map now holds too close to an obstacle), nullopt when none.
+  std::optional<QueueEdit> OnMapUpdated(SimTimeNs t);
+
+  // Degraded pose: brake (when moving), then hover where the vehicle stopped;
+  // the front micro-action stays suspended. Flights in free-flight or approach
+  // mode are suspended; contact primitives, docked, sliding, landed and
+  // teleoperation are left alone (event pose_degraded with the reaction).
+  void OnPoseDegraded(SimTimeNs t, bool teleop);
+  bool pose_hold() const { return pose_hold_; }
+  // One tick of the hold: brake until the brake time is over, then hover.
+  void StepPoseHold(SimTimeNs t);
+  // Recovery: resume from where the vehicle is (a monitored flight to a goal
+  // is planned again, an interrupted escape is dropped, another trajectory
+  // flies its remaining waypoints). `has_action`: a macro-action runs.
+  void OnPoseRecovered(SimTimeNs t, bool has_action);
+
+  // Teleoperation through Teleman: starts the reference at the vehicle.
+  void StartTeleop(SimTimeNs t);
+  // One tick with the operator's velocity v_W (m/s) and yaw rate (rad/s).
+  void StepTeleop(SimTimeNs t, const Eigen::Vector4d& v);
+
+  // Time allowed to the brake controller to stop from speed v (m/s), seconds.
+  double BrakeTime(double v_mps) const;
+  const ReactionControllerOptions& options() const { return options_; }
+
+ private:
+  // Brake (at the vehicle), hover where it stopped, then `then` (when set).
+  QueueEdit BrakeThenHover(bool pop_front, std::optional<MicroSpec> then) const;
+  QueueEdit DropEscape(SimTimeNs t, const std::string& why);
+  std::optional<QueueEdit> TryReplan(SimTimeNs t, const PathEvent& hit, const Path& old_path, double ttc_s,
+                                     double v_mean);
+  std::optional<QueueEdit> TryEscape(SimTimeNs t, const PathEvent& hit);
+  bool SuspendsOnDegradedPose() const;
+
+  SupervisorContext* ctx_;
+  ReactionControllerOptions options_;
+  PathMonitor monitor_;
+  planning::RepTimeEstimator rep_estimator_;
+  Teleman teleman_;
+  SimTimeNs teleop_t_ = 0;
+  bool teleop_blocked_ = false;
+  // Degraded pose: braking until brake_end_, then hovering at the hold pose.
+  bool pose_hold_ = false;
+  bool hovering_ = false;
+  SimTimeNs brake_end_ = 0;
+};
+
+}  // namespace asv::executive

@@ -1,0 +1,166 @@
+#include "supervisor_context.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "asv/core/pose.h"
+#include "asv/core/random.h"
+#include "asv/planning/refine_rrt.h"
+#include "asv/planning/stop_condition.h"
+
+namespace asv::executive {
+
+namespace {
+
+PrimitiveSupervisorOptions PrimitiveOptions(const PlanSupervisorOptions& o) {
+  PrimitiveSupervisorOptions po;
+  po.trajectory.max_acc_mps2 = o.max_acc_mps2;
+  po.trajectory.max_yaw_rate = o.max_yaw_rate;
+  return po;
+}
+
+}  // namespace
+
+double WallSeconds(WallClock::time_point a, WallClock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+SupervisorContext::SupervisorContext(const mapping::VoxelGrid* g, const Aabb& b, VehicleInterface* v, EventLog* l,
+                                     const PlanSupervisorOptions& o)
+    : grid(g), bounds(b), vehicle(v), log(l), opt(o), map(g, b), cm({}, v->State().mode), prim(v, &cm, PrimitiveOptions(o)) {
+  planning::ValidityOptions vo;
+  vo.vehicle_radius_m = o.vehicle_radius_m;
+  vo.min_distance_free_flight_m = o.min_distance_m;
+  vo.min_distance_approach_m = o.approach_min_distance_m;
+  checker = std::make_unique<planning::ClearanceValidityChecker>(&map, b, vo);
+  planning::CostOptions co;
+  co.required_clearance_m = checker->required_clearance();
+  cost = std::make_unique<planning::CostModel>(&map, co);
+  solver = planning::MakeRrtConnectSolver(checker.get());
+}
+
+Waypoint SupervisorContext::Pose() const {
+  const VehicleState s = State();
+  return Waypoint{s.T_W_B.translation(), YawOf(s.T_W_B)};
+}
+
+Waypoint SupervisorContext::RefPose() const {
+  return have_ref ? Waypoint{last_ref.p_W, last_ref.yaw_rad} : Pose();
+}
+
+Status SupervisorContext::SwitchMode(SimTimeNs t, ControlMode m) {
+  const VehicleState s = State();
+  if (s.mode == m) return Status::Ok();
+  Status st = vehicle->SetMode(m);
+  log->Emit(t, "mode_switch")
+      .Add("from", std::string(ControlModeName(s.mode)))
+      .Add("to", std::string(ControlModeName(m)))
+      .Add("ok", st.ok())
+      .Add("message", st.message());
+  return st;
+}
+
+void SupervisorContext::LogModeChange(SimTimeNs t, ControlMode before) {
+  const ControlMode now = State().mode;
+  if (now == before) return;
+  log->Emit(t, "mode_switch")
+      .Add("from", std::string(ControlModeName(before)))
+      .Add("to", std::string(ControlModeName(now)))
+      .Add("ok", true)
+      .Add("message", std::string("primitive supervisor"));
+}
+
+void SupervisorContext::SendHold(double force_N) {
+  Reference r;
+  r.p_W = hold_pose.p;
+  r.yaw_rad = hold_pose.yaw_rad;
+  r.contact_force_N = force_N;
+  vehicle->SendReference(r);
+  last_ref = r;
+  have_ref = true;
+}
+
+void SupervisorContext::RestAt(const Waypoint& p) {
+  last_ref = Reference{};
+  last_ref.p_W = p.p;
+  last_ref.yaw_rad = p.yaw_rad;
+}
+
+planning::TrajectoryStart SupervisorContext::CurrentStart(bool from_motion) const {
+  planning::TrajectoryStart s;
+  const VehicleState st = State();
+  if (have_ref && from_motion) {
+    s.p_W = last_ref.p_W;
+    s.v_W = last_ref.v_W;
+    s.a_W = last_ref.a_W;
+    s.yaw_rad = last_ref.yaw_rad;
+    s.yaw_rate = last_ref.yaw_rate;
+  } else {
+    s.p_W = have_ref ? last_ref.p_W : st.T_W_B.translation();
+    s.yaw_rad = have_ref ? last_ref.yaw_rad : YawOf(st.T_W_B);
+  }
+  return s;
+}
+
+Result<Path> SupervisorContext::PlanPath(SimTimeNs t, const Waypoint& from, const Waypoint& goal, bool cautious,
+                                         int attempt, double* wall_s) {
+  map.Refresh();
+  planning::RefineOptions ro;
+  ro.seed = DeriveSeed(opt.seed, fmt::format("plan{}", query++));
+  ro.max_solves = opt.plan_max_solves * (cautious ? 2 : 1) * (attempt + 1);
+  const double budget = opt.plan_timeout_s * (cautious ? 2 : 1) * (attempt + 1);
+  const auto t0 = WallClock::now();
+  planning::RefineResult r =
+      planning::RefineRrt(*solver, *checker, *cost, from, goal, planning::StopCondition::Timeout(budget), ro);
+  *wall_s = WallSeconds(t0, WallClock::now());
+  stats.tpp_s += *wall_s;
+  ++stats.plans;
+  log->Emit(t, "path_planned")
+      .Add("status", std::string(planning::SolveStatusName(r.summary.status)))
+      .Add("solves", std::int64_t{r.summary.solves})
+      .Add("waypoints", static_cast<std::int64_t>(r.path.size()))
+      .Add("length_m", PathLength(r.path))
+      .Add("cost", r.summary.cost.total)
+      .Add("wall_s", *wall_s)
+      .Add("message", r.summary.message);
+  if (r.summary.status != planning::SolveStatus::kExact) {
+    return Status::Failed(fmt::format("no path to ({:.2f}, {:.2f}, {:.2f}): {} ({})", goal.p.x(), goal.p.y(),
+                                      goal.p.z(), planning::SolveStatusName(r.summary.status), r.summary.message));
+  }
+  return r.path;
+}
+
+std::optional<Eigen::Vector3d> SupervisorContext::BackOffTarget(const Eigen::Vector3d& p) const {
+  const double need = checker->required_clearance();
+  const double d = grid->DistanceToObstacle(p);
+  if (d >= need) return std::nullopt;
+  const double h = grid->resolution();
+  Eigen::Vector3d g;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(i) * h;
+    g[i] = grid->DistanceToObstacle(p + e) - grid->DistanceToObstacle(p - e);
+  }
+  if (g.norm() < 1e-9) return std::nullopt;
+  const double step = std::min(0.5, need - d + h);
+  Eigen::Vector3d q = p + g.normalized() * step;
+  q = q.cwiseMax(bounds.min).cwiseMin(bounds.max);
+  return q;
+}
+
+bool SupervisorContext::FrontIsEscapeBeforePlan() const {
+  return !micros.empty() && micros.front().name == "escape" && micros.size() > 1 &&
+         micros[1].kind == MicroKind::kPlanTo;
+}
+
+int SupervisorContext::TrajectorySegment(SimTimeNs t) const {
+  return traj ? traj->SegmentAt(NsToSeconds(t - micro_t0)) : 0;
+}
+
+void SupervisorContext::ClearTrajectory() {
+  traj.reset();
+  traj_path.clear();
+  traj_cst.clear();
+}
+
+}  // namespace asv::executive

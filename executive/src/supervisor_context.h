@@ -1,0 +1,118 @@
+// The plan supervisor's shared state: the vehicle, the map and the planners,
+// the queue of micro-actions and the reference last sent. Owned by the plan
+// supervisor; its micro-action executors (micro_executors.h) and its reaction
+// controller (reaction_controller.h) act on it. Single-threaded.
+// World frame W, metres, seconds, radians.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asv/core/geometry.h"
+#include "asv/core/status.h"
+#include "asv/core/time.h"
+#include "asv/core/vehicle_interface.h"
+#include "asv/executive/control_manager.h"
+#include "asv/executive/events.h"
+#include "asv/executive/plan_supervisor.h"
+#include "asv/executive/primitive_supervisor.h"
+#include "asv/mapping/voxel_grid.h"
+#include "asv/planning/cost.h"
+#include "asv/planning/quintic_trajectory.h"
+#include "asv/planning/rrt.h"
+#include "asv/planning/segment_constraints.h"
+#include "asv/planning/validity.h"
+#include "asv/planning/voxel_grid_map.h"
+#include "micro_action.h"
+
+namespace asv::executive {
+
+using WallClock = std::chrono::steady_clock;
+double WallSeconds(WallClock::time_point a, WallClock::time_point b);
+
+// A change of the queue's front made by a reaction: the front is popped when
+// `pop_front`, then `push_front` goes in front in its order (its first element
+// becomes the front); the new front is started at once when `start_now`.
+struct QueueEdit {
+  bool pop_front = false;
+  std::vector<MicroSpec> push_front;
+  bool start_now = true;
+  bool in_reaction = true;  // the next plan is a reaction's (its time counts as replanning)
+};
+
+struct SupervisorContext {
+  SupervisorContext(const mapping::VoxelGrid* grid, const Aabb& bounds, VehicleInterface* vehicle, EventLog* log,
+                    const PlanSupervisorOptions& options);
+
+  // Wiring (not owned).
+  const mapping::VoxelGrid* grid;
+  Aabb bounds;
+  VehicleInterface* vehicle;
+  EventLog* log;
+  PlanSupervisorOptions opt;
+  // Path planning on the grid.
+  planning::VoxelGridMap map;
+  std::unique_ptr<planning::ClearanceValidityChecker> checker;
+  std::unique_ptr<planning::CostModel> cost;
+  std::unique_ptr<planning::RrtSolver> solver;
+  // The low-level layer of contact work: the control manager's automaton and
+  // the primitive supervisor over the same vehicle. Other micro-actions switch
+  // the vehicle's mode directly; the manager is re-synchronised with the
+  // vehicle before each primitive starts.
+  ControlManager cm;
+  PrimitiveSupervisor prim;
+  SupervisorStats stats;
+
+  // The running micro-actions: the front one runs.
+  std::deque<MicroSpec> micros;
+  bool micro_started = false;
+  SimTimeNs micro_t0 = 0;
+  std::optional<planning::QuinticTrajectory> traj;  // the running trajectory
+  Path traj_path;  // its path (monitor, drawing)
+  // Segment constraints of the running trajectory's knot segments (free flight only).
+  std::vector<planning::SegmentConstraint> traj_cst;
+  Waypoint hold_pose;
+  Reference last_ref;
+  bool have_ref = false;
+  std::uint64_t query = 0;  // counter of seeded planning queries
+  bool in_reaction = false;
+
+  VehicleState State() const { return vehicle->State(); }
+  Waypoint Pose() const;
+  // The pose of the last reference, else the vehicle's.
+  Waypoint RefPose() const;
+  // Switches the vehicle's controller mode (logged when it changes).
+  Status SwitchMode(SimTimeNs t, ControlMode m);
+  // Logs a mode switch made by the primitive supervisor.
+  void LogModeChange(SimTimeNs t, ControlMode before);
+  // Sends a reference at rest at hold_pose with the normal force `force_N`.
+  void SendHold(double force_N);
+  // Resets the reference to rest at `p`.
+  void RestAt(const Waypoint& p);
+  // The start of a trajectory: the last reference (with its motion when
+  // `from_motion`), else the vehicle's pose at rest.
+  planning::TrajectoryStart CurrentStart(bool from_motion) const;
+  // Refine_RRT from `from` to `goal`: the budget is the options' (doubled for
+  // cautious flights, times attempt + 1), seeded per query. Logs path_planned.
+  Result<Path> PlanPath(SimTimeNs t, const Waypoint& from, const Waypoint& goal, bool cautious, int attempt,
+                        double* wall_s);
+  // Where to back off to when `p` is closer to an obstacle than the planner's
+  // clearance (a start the planner refuses): along the distance field's
+  // gradient (central differences over one cube) by the missing clearance
+  // plus one cube, at most 0.5 m, inside the bounds. nullopt when p is clear
+  // or the field gives no direction.
+  std::optional<Eigen::Vector3d> BackOffTarget(const Eigen::Vector3d& p) const;
+  // The front micro is an escape with the plan to the goal queued after it.
+  bool FrontIsEscapeBeforePlan() const;
+  // Index of the running trajectory's segment at the current time.
+  int TrajectorySegment(SimTimeNs t) const;
+  // Clears the running trajectory (and its path and constraints).
+  void ClearTrajectory();
+};
+
+}  // namespace asv::executive
