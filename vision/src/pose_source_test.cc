@@ -212,6 +212,99 @@ TEST(VoPoseSource, PersistentGateRejectionsReanchorTheKeyframeAtTheHeldEstimate)
   EXPECT_GE(off.rejected, 30);
 }
 
+// Noise-free IMU samples of TruePose at 200 Hz with t in (t0, t1]: constant
+// world velocity and yaw rate, so the specific force is gravity's reaction.
+std::vector<ImuSample> TrueImu(double t0, double t1) {
+  std::vector<ImuSample> out;
+  for (long k = std::lround(t0 * 200.0) + 1; k <= std::lround(t1 * 200.0); ++k) {
+    ImuSample s;
+    s.t = k * 5'000'000;
+    s.gyro_B = Eigen::Vector3d(0, 0, DegToRad(3.0));
+    s.accel_B = Eigen::Vector3d(0, 0, kGravityMps2);
+    out.push_back(s);
+  }
+  return out;
+}
+
+TEST(VoPoseSource, WithTheImuAOneSecondGapIsInertialUsableAndClose) {
+  const StereoRig rig = StereoRig::Default();
+  const cv::Mat tex = MakeTexture(3);
+  VoPoseSourceOptions o;
+  o.hold_when_lost = true;  // ignored by the inertial filter
+  VoPoseSource vo(rig, o);
+  const double dt = 1.0 / 15.0;
+  double worst_gap = 0.0;
+  for (int k = 0; k < 45; ++k) {
+    const double t = k * dt;
+    const bool blank = k >= 15 && k < 30;  // one second
+    PoseSourceInput in = MakeInput(tex, rig, t, blank);
+    in.imu = TrueImu(k == 0 ? t : (k - 1) * dt, t);
+    auto est = vo.Update(in);
+    ASSERT_TRUE(est.ok()) << est.status().message();
+    EXPECT_EQ(vo.inertial(), k >= 1);  // the first frame carries no sample
+    const double err = (est->T_W_B.translation() - TruePose(t).translation()).norm();
+    if (blank) {
+      EXPECT_TRUE(est->degraded) << k;
+      EXPECT_TRUE(est->inertial_only) << k;
+      EXPECT_TRUE(est->usable_for_control) << k;
+      EXPECT_EQ(est->status, PoseStatus::kLost);
+      worst_gap = std::max(worst_gap, err);
+    } else {
+      EXPECT_FALSE(est->degraded) << k << " " << est->mode;
+      EXPECT_FALSE(est->inertial_only);
+      EXPECT_TRUE(est->usable_for_control);
+      EXPECT_LT(err, 0.01) << k << " " << est->mode;
+    }
+  }
+  // The vehicle moves 0.21 m during the gap; the noise-free IMU carries the
+  // estimate with the velocity the filter had (known to mm/s after 1 s of
+  // fixes): within 2 cm, where holding the pose would be 0.21 m off.
+  EXPECT_LT(worst_gap, 0.02);
+  EXPECT_EQ(vo.vo_failures(), 15);
+}
+
+TEST(VoPoseSource, WithoutImuSamplesTheConstantVelocityFilterIsUnchanged) {
+  const StereoRig rig = StereoRig::Default();
+  const cv::Mat tex = MakeTexture(3);
+  VoPoseSourceOptions on, off;
+  on.hold_when_lost = off.hold_when_lost = true;
+  off.use_imu = false;
+  VoPoseSource a(rig, on), b(rig, off);
+  for (int k = 0; k < 25; ++k) {
+    const double t = k / 15.0;
+    PoseSourceInput in = MakeInput(tex, rig, t, k >= 10 && k < 14);
+    auto ea = a.Update(in);
+    in.imu = TrueImu(k == 0 ? t : (k - 1) / 15.0, t);  // ignored with use_imu = false
+    auto eb = b.Update(in);
+    ASSERT_TRUE(ea.ok() && eb.ok());
+    EXPECT_TRUE(ea->T_W_B.matrix() == eb->T_W_B.matrix()) << k;
+    EXPECT_EQ(ea->covariance, eb->covariance);
+    EXPECT_EQ(ea->degraded, eb->degraded);
+    EXPECT_FALSE(ea->inertial_only);
+    EXPECT_EQ(ea->usable_for_control, !ea->degraded);
+  }
+  EXPECT_FALSE(a.inertial());
+  EXPECT_FALSE(b.inertial());
+}
+
+TEST(VoPoseSource, AnUnrelatedFrameReinitialisesAndCountsAsAFailure) {
+  const StereoRig rig = StereoRig::Default();
+  const cv::Mat tex_a = MakeTexture(3), tex_b = MakeTexture(11);
+  VoPoseSource vo(rig, VoPoseSourceOptions{});
+  std::vector<PoseStatus> status;
+  for (int k = 0; k < 16; ++k) {
+    auto est = vo.Update(MakeInput(k < 10 ? tex_a : tex_b, rig, k / 15.0, false));
+    ASSERT_TRUE(est.ok());
+    status.push_back(est->status);
+  }
+  EXPECT_EQ(status[0], PoseStatus::kInitialised);
+  for (int k = 1; k < 10; ++k) EXPECT_EQ(status[k], PoseStatus::kTracked) << k;
+  // Another texture: tracking and relocalisation fail, a new keyframe starts.
+  EXPECT_EQ(status[10], PoseStatus::kReinitialised);
+  for (int k = 11; k < 16; ++k) EXPECT_EQ(status[k], PoseStatus::kTracked) << k;
+  EXPECT_EQ(vo.vo_failures(), 1);
+}
+
 TEST(MocapPoseSource, NoiseHasTheConfiguredStatisticsAndRepeatsWithTheSeed) {
   MocapPoseSourceOptions o;
   o.seed = 42;

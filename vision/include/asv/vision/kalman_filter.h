@@ -1,5 +1,6 @@
-// Pose Kalman filter with a constant-velocity model (issue 3, "Kalman filter";
-// the paper couples libviso2 with a Kalman filter, section 1.3).
+// Pose Kalman filter with a constant-velocity model (the paper couples libviso2
+// with a Kalman filter, section 1.3); the pose source's filter without an IMU
+// (inertial_filter.h is the one with).
 //
 // Nominal state: position p_W (m), velocity v_W (m/s), orientation q_W_B (unit
 // quaternion), angular rate w_B (rad/s, body axes). Error state (12):
@@ -45,8 +46,8 @@ class PoseKalmanFilter {
   // Constant-velocity prediction over dt seconds (dt >= 0).
   void Predict(double dt_s);
 
-  // A frame without a measurement while the vehicle is brought to a hover
-  // (issue 7: a degraded pose must not be integrated into motion): the pose
+  // A frame without a measurement while the vehicle is brought to a hover (a
+  // degraded pose must not be integrated into motion): the pose
   // stays at the current estimate; velocity and rate become zero with their
   // initial uncertainties; the pose covariance grows by the motion the old
   // velocity would have made over dt (|v| dt, |w| dt, per axis) plus the
