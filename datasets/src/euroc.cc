@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "asv/core/io.h"
+#include "euroc_yaml.h"
 #include "text_util.h"
 
 namespace asv::datasets {
@@ -234,7 +235,7 @@ Status EurocWriter::Finish() {
 
 // ---------------------------------------------------------------- reader
 
-namespace {
+namespace internal {
 
 Status YamlError(const fs::path& file, const YAML::Mark& mark, const std::string& message) {
   if (mark.line >= 0) return LineError(file, mark.line + 1, message);
@@ -327,7 +328,15 @@ Result<std::vector<StampedName>> ReadImageCsv(const fs::path& csv) {
   return out;
 }
 
-}  // namespace
+}  // namespace internal
+
+using internal::ReadImageCsv;
+using internal::StampedName;
+using internal::ReadList;
+using internal::ReadScalar;
+using internal::ReadTbs;
+using internal::ReadText;
+using internal::YamlError;
 
 Result<CameraCalibration> ReadEurocCameraYaml(const fs::path& path) {
   auto text = ReadText(path);

@@ -1,5 +1,6 @@
 #include "asv/datasets/trajectory.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -142,6 +143,28 @@ std::string FormatKittiPoses(const Trajectory& traj) {
 
 Status WriteKittiPoses(const fs::path& path, const Trajectory& traj) {
   return WriteFileAtomic(path, FormatKittiPoses(traj));
+}
+
+std::optional<Transform> InterpolatePose(const std::vector<PoseStamped>& poses, SimTimeNs t, SimTimeNs tolerance_ns,
+                                         SimTimeNs max_gap_ns) {
+  if (poses.empty()) return std::nullopt;
+  auto it = std::lower_bound(poses.begin(), poses.end(), t,
+                             [](const PoseStamped& p, SimTimeNs x) { return p.t_ns < x; });
+  if (it == poses.end()) {
+    if (t - poses.back().t_ns <= tolerance_ns) return poses.back().T_W_B;
+    return std::nullopt;
+  }
+  if (it->t_ns == t) return it->T_W_B;
+  if (it == poses.begin()) {
+    if (it->t_ns - t <= tolerance_ns) return it->T_W_B;
+    return std::nullopt;
+  }
+  const PoseStamped& a = *(it - 1);
+  const PoseStamped& b = *it;
+  if (b.t_ns - a.t_ns > max_gap_ns) return std::nullopt;
+  const double s = static_cast<double>(t - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
+  const Eigen::Quaterniond qa(Eigen::Matrix3d(a.T_W_B.linear())), qb(Eigen::Matrix3d(b.T_W_B.linear()));
+  return MakeTransform(qa.slerp(s, qb), (1 - s) * a.T_W_B.translation() + s * b.T_W_B.translation());
 }
 
 Trajectory TrajectoryFromPoses(const std::vector<PoseStamped>& poses) {

@@ -117,5 +117,27 @@ TEST(EurocTrajectory, ReadsGroundTruthCsvInSeconds) {
   EXPECT_DOUBLE_EQ(t->T_W_B[0].translation().y(), 2.142470);
 }
 
+TEST(InterpolatePose, LinearInPositionSlerpInRotationWithTolerances) {
+  std::vector<PoseStamped> poses = {{1'000'000'000, PoseFromYaw(Eigen::Vector3d(0, 0, 0), 0.0)},
+                                    {1'100'000'000, PoseFromYaw(Eigen::Vector3d(1, 2, 0), 0.2)},
+                                    {2'000'000'000, PoseFromYaw(Eigen::Vector3d(1, 2, 0), 0.2)}};
+  auto m = InterpolatePose(poses, 1'025'000'000);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_LT((m->translation() - Eigen::Vector3d(0.25, 0.5, 0)).norm(), 1e-12);
+  EXPECT_NEAR(YawOf(*m), 0.05, 1e-12);
+  auto exact = InterpolatePose(poses, 1'100'000'000);
+  ASSERT_TRUE(exact.has_value());
+  EXPECT_TRUE(exact->isApprox(poses[1].T_W_B));
+  // Within 20 ms outside the samples: the end pose; farther: none.
+  EXPECT_TRUE(InterpolatePose(poses, 985'000'000).has_value());
+  EXPECT_FALSE(InterpolatePose(poses, 970'000'000).has_value());
+  EXPECT_TRUE(InterpolatePose(poses, 2'015'000'000).has_value());
+  EXPECT_FALSE(InterpolatePose(poses, 2'030'000'000).has_value());
+  // Neighbours 0.9 s apart are more than the 0.5 s gap.
+  EXPECT_FALSE(InterpolatePose(poses, 1'500'000'000).has_value());
+  EXPECT_TRUE(InterpolatePose(poses, 1'500'000'000, 20'000'000, 1'000'000'000).has_value());
+  EXPECT_FALSE(InterpolatePose({}, 0).has_value());
+}
+
 }  // namespace
 }  // namespace asv::datasets

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,14 @@ Status WriteKittiPoses(const std::filesystem::path& path, const Trajectory& traj
 Result<Trajectory> ReadEurocTrajectory(const std::filesystem::path& csv);
 
 Result<Trajectory> ReadTrajectory(const std::filesystem::path& path, TrajectoryFormat format);
+
+// The pose at t_ns interpolated between the neighbouring samples of `poses`
+// (time order): linear in position, slerp in rotation. The nearest end sample
+// when t is at most `tolerance_ns` outside the samples; nullopt when t is
+// farther outside, or when the neighbours are more than `max_gap_ns` apart.
+// O(log n).
+std::optional<Transform> InterpolatePose(const std::vector<PoseStamped>& poses, SimTimeNs t_ns,
+                                         SimTimeNs tolerance_ns = 20'000'000, SimTimeNs max_gap_ns = 500'000'000);
 
 // Converts stamped poses (ns) to a trajectory (seconds).
 Trajectory TrajectoryFromPoses(const std::vector<PoseStamped>& poses);
