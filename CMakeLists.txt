@@ -15,6 +15,16 @@ endif()
 option(ASV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ASV_BUILD_TESTS "Build the unit and integration tests" ON)
 option(ASV_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(ASV_USE_CCACHE "Compile through ccache when it is installed" ON)
+
+# ccache as the compiler launcher, unless one was given (-DCMAKE_CXX_COMPILER_LAUNCHER=...).
+if(ASV_USE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(ASV_CCACHE_PROGRAM ccache)
+  if(ASV_CCACHE_PROGRAM)
+    set(CMAKE_C_COMPILER_LAUNCHER ${ASV_CCACHE_PROGRAM})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${ASV_CCACHE_PROGRAM})
+  endif()
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(AsvDependencies)

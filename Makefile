@@ -1,10 +1,11 @@
 # ASV Inspect: the two set-up commands are `make demo` and `make test`.
+# `make test-fast`: the unit tests only (ctest label `unit`), for the edit-build loop.
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test demo bench clean sanitize
+.PHONY: deps configure build test test-fast demo bench clean sanitize
 
 deps:
 	bash scripts/install-deps.sh
@@ -17,6 +18,9 @@ build: configure
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+test-fast: build
+	cd $(BUILD_DIR) && ctest -L unit --output-on-failure -j $(JOBS)
 
 demo: build
 	bash scripts/demo.sh $(BUILD_DIR)

@@ -1,6 +1,8 @@
 # Benchmarks. bench/src/*.cc: measuring code shared by the Google Benchmark
-# programs and by `asv bench ...` (library asv_benchlib, linked into the app).
-# bench/*_bench.cc: one Google Benchmark program each (asv_bench_<name>).
+# programs and by `asv bench ...` (library asv_benchlib, linked into the app;
+# it measures with its own timers, so the shipped `asv` does not need Google
+# Benchmark). bench/*_bench.cc: one Google Benchmark program each
+# (asv_bench_<name>), built only with ASV_BUILD_BENCH=ON; scripts/bench.sh runs them.
 # Results are recorded in bench/RESULTS.md with date and machine.
 file(GLOB _lib CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 set(_mods asv_scenarios)
@@ -12,7 +14,7 @@ endforeach()
 if(_lib)
   add_library(asv_benchlib ${_lib})
   target_include_directories(asv_benchlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(asv_benchlib PUBLIC ${_mods} benchmark::benchmark)
+  target_link_libraries(asv_benchlib PUBLIC ${_mods})
   asv_apply_flags(asv_benchlib)
 endif()
 if(ASV_BUILD_BENCH)

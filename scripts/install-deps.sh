@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config ccache
   libeigen3-dev libopencv-dev libceres-dev
   libpcl-dev liboctomap-dev libompl-dev
   libosmesa6-dev

@@ -1,5 +1,6 @@
 # Cross-module integration and regression tests: every tests/*_test.cc goes into
-# one binary linked with everything (asv_app), registered with ctest.
+# one binary linked with everything (asv_app), registered with ctest (label
+# `integration`; the whole missions and long renders also `slow`).
 # Golden files live in tests/golden/ (see tests/golden/README.md).
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 if(_tests)
@@ -11,6 +12,27 @@ if(_tests)
     ASV_BINARY="$<TARGET_FILE:asv>")
   add_dependencies(asv_integration_tests asv)
   asv_apply_flags(asv_integration_tests)
-  gtest_discover_tests(asv_integration_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "LP_NUM_THREADS=1")
+  asv_register_gtests(asv_integration_tests LABEL integration
+    SLOW "^(ClosedLoopRun|ClosedLoopVision|ClosedLoopGoldenFrames|Policy/ClosedLoopPopup|ReplayRendered|MappingTruth|VisionVoEuroc|LowlevelWallPi)\\.")
+
+  # ReplayRendered's tests share one rendered sequence: a ctest fixture renders
+  # it once (the tests render it themselves when run outside ctest).
+  set(_seq ${CMAKE_CURRENT_BINARY_DIR}/replay_rendered)
+  add_test(NAME ReplayRendered.RenderSequence
+    COMMAND sh -c "rm -rf '${_seq}' && mkdir -p '${_seq}' && LP_NUM_THREADS=1 '$<TARGET_FILE:asv>' render indoor-test1 --out '${_seq}/seq' --duration 6 > '${_seq}/render.log' 2>&1")
+  add_test(NAME ReplayRendered.RemoveSequence COMMAND ${CMAKE_COMMAND} -E rm -rf ${_seq})
+  set_tests_properties(ReplayRendered.RenderSequence PROPERTIES
+    FIXTURES_SETUP replay_rendered LABELS "integration;slow" TIMEOUT ${ASV_TIMEOUT_SLOW})
+  set_tests_properties(ReplayRendered.RemoveSequence PROPERTIES
+    FIXTURES_CLEANUP replay_rendered LABELS "integration;slow" TIMEOUT ${ASV_TIMEOUT_INTEGRATION})
+  set(_inc ${CMAKE_CURRENT_BINARY_DIR}/replay_rendered_fixture.cmake)
+  file(WRITE ${_inc}
+"foreach(_t IN LISTS asv_integration_tests_TESTS)
+  if(_t MATCHES [==[^ReplayRendered\\.]==])
+    set_tests_properties(\${_t} PROPERTIES FIXTURES_REQUIRED replay_rendered
+      ENVIRONMENT \"LP_NUM_THREADS=1;ASV_REPLAY_RENDERED_DIR=${_seq}\")
+  endif()
+endforeach()
+")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_inc})
 endif()

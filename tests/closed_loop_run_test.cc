@@ -125,6 +125,9 @@ struct PopupCase {
   const char* reaction;  // event expected
 };
 
+// For gtest's messages (and so ctest's names) instead of a byte dump.
+void PrintTo(const PopupCase& c, std::ostream* os) { *os << c.scenario; }
+
 class ClosedLoopPopup : public ::testing::TestWithParam<PopupCase> {};
 
 TEST_P(ClosedLoopPopup, ReactsByTimeToCollisionWithoutCollision) {
@@ -151,7 +154,8 @@ TEST_P(ClosedLoopPopup, ReactsByTimeToCollisionWithoutCollision) {
 INSTANTIATE_TEST_SUITE_P(Policy, ClosedLoopPopup,
                          ::testing::Values(PopupCase{"indoor-popup-brake", "brake"},
                                            PopupCase{"indoor-popup-escape", "escape"},
-                                           PopupCase{"indoor-popup-replan", "replan"}));
+                                           PopupCase{"indoor-popup-replan", "replan"}),
+                         [](const auto& info) { return std::string(info.param.reaction); });
 
 TEST(ClosedLoopRun, TargetInsideAnObstacleFailsWithAClearStatusAndAReport) {
   auto sc = ResolveScenario("indoor-test1");

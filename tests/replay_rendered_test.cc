@@ -69,22 +69,34 @@ std::vector<FrameRow> ReadFramesCsv(const fs::path& p) {
 }
 
 // One 6 s indoor-test1 flight rendered once for both tests (rendering takes
-// most of their time).
+// most of their time). Under ctest each test runs in its own process, so the
+// fixture ReplayRendered.RenderSequence (tests/CMakeLists.txt) renders it once
+// into ASV_REPLAY_RENDERED_DIR/seq; run directly, the binary renders it here.
 class ReplayRendered : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    const char* shared = std::getenv("ASV_REPLAY_RENDERED_DIR");
+    if (shared && fs::is_directory(fs::path(shared) / "seq")) {
+      dir_ = new fs::path(shared);
+      owned_ = false;
+      render_status_ = 0;
+      return;
+    }
     dir_ = new fs::path(MakeTempDir("rendered"));
+    owned_ = true;
     render_status_ = RunAsv("render indoor-test1 --out " + (*dir_ / "seq").string() + " --duration 6", *dir_ / "render");
   }
   static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
+    if (owned_) fs::remove_all(*dir_);
     delete dir_;
     dir_ = nullptr;
   }
   static fs::path* dir_;
+  static bool owned_;
   static int render_status_;
 };
 fs::path* ReplayRendered::dir_ = nullptr;
+bool ReplayRendered::owned_ = false;
 int ReplayRendered::render_status_ = -1;
 
 TEST_F(ReplayRendered, IndoorFlightDriftsAtMostOnePercentOfDistance) {
