@@ -1,4 +1,4 @@
-// Google Benchmark program for the mapping module (issue 4, acceptance 4): the
+// Google Benchmark program for the mapping module: the
 // voxel grid side by side with OctoMap on the same depth-camera clouds of
 // indoor-test1 (752 x 480 = ~361k points, and 4 x 4 subsampled = ~22k), at 0.1 m,
 // rays to 10 m; endpoint-only updates; the nearest-obstacle query.

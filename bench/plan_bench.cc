@@ -1,4 +1,4 @@
-// Google Benchmark program for the path planner (issue 5): the time to a first
+// Google Benchmark program for the path planner: the time to a first
 // solution of Refine_RRT (our RRT-Connect, shortcut once) on indoor-test1 and on
 // the plant (plant-HH when it is in the catalogue, else plant-HL), and one
 // Refine_RRT call with a 20 ms budget. The acceptance figures themselves

@@ -1,4 +1,4 @@
-// Render speed (issue 2, "Speed"): one stereo pair with depth read-back at
+// Render speed: one stereo pair with depth read-back at
 // 752 x 480 for indoor-test1 along its default flight, with 1 and 2 llvmpipe
 // threads. Targets: >= 40 pairs/s with one thread, >= 60 with two. Each thread
 // count runs in its own forked process (llvmpipe reads LP_NUM_THREADS once per

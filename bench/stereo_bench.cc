@@ -1,4 +1,4 @@
-// Stereo front end speed (issue 3, item 7 budget: feature extraction of one
+// Stereo front end speed (budget: feature extraction of one
 // 752 x 480 pair plus circular matching in about 5 ms on one core), side by side
 // with OpenCV's ORB + brute-force Hamming matcher on the same images.
 // Data: the first frames of EuRoC V1_01 (../shared/data), rectified once with

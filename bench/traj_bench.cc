@@ -1,4 +1,4 @@
-// Google Benchmark of the quintic trajectory supervisor's Build (issue 6:
+// Google Benchmark of the quintic trajectory supervisor's Build (targets:
 // <= 2 us per segment, <= 50 us for 20 waypoints). Results: bench/RESULTS.md.
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-// Google Benchmark of one full VO step (issue 3, acceptance 7): a VoPoseSource
+// Google Benchmark of one full VO step: a VoPoseSource
 // update (extraction, matching, triangulation, egomotion, filter) per rendered
 // 752 x 480 pair of indoor-test1's default flight. Frames are rendered before
 // timing; each benchmark iteration is one frame, cycling through the sequence

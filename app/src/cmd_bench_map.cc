@@ -1,5 +1,5 @@
 // `asv bench map [--json] [--stride S] [--repetitions N]`: the voxel grid side by
-// side with OctoMap on the same depth-camera cloud (issue 4, acceptance 4; see
+// side with OctoMap on the same depth-camera cloud (see
 // bench/include/asv/bench/map_bench.h). --json prints one object:
 // {"asv_ms", "octomap_ms", "speedup", "points", ...} for the cloud (full by default).
 #include <cstdio>

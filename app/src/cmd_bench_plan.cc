@@ -1,6 +1,6 @@
 // `asv bench plan --scenario NAME [--seeds N] [--budget S] [--json]` and
 // `asv bench plan --movingai FILE.3dscen [--count N] [--time S] [--json]`: the
-// planner's acceptance figures (issue 5). For a scenario: first-solution time
+// planner's acceptance figures. For a scenario: first-solution time
 // (median, p99) of Refine_RRT with our RRT-Connect, its path length after the
 // budget against a reference optimum computed on the same inflated map (Lazy
 // Theta* + shortcutting), and OMPL's RRTConnect, RRT*, Informed RRT* and BIT* on the

@@ -1,6 +1,6 @@
 // `asv bench vo [--json] [--scenario S] [--frames N] [--seed N]`: times one full
 // VO step (extraction, matching, triangulation, egomotion, filter) per rendered
-// 752 x 480 pair (issue 3, acceptance 7). With --json prints one object:
+// 752 x 480 pair. With --json prints one object:
 // {"vo_ms_median": ..., "vo_ms_p95": ..., ...}.
 #include <cstdio>
 #include <memory>

@@ -1,5 +1,5 @@
 // `asv calibrate`: stereo calibration from chessboard pairs (OpenCV), writing
-// EuRoC-style sensor.yaml files for cam0 and cam1 (issue 3, acceptance 5).
+// EuRoC-style sensor.yaml files for cam0 and cam1.
 #include <cstdio>
 #include <filesystem>
 #include <memory>

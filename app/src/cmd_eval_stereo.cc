@@ -1,5 +1,5 @@
 // `asv eval stereo`: sparse stereo matches (or a given dense disparity image)
-// against a ground-truth disparity image; JSON on stdout (issue 3, acceptance 1).
+// against a ground-truth disparity image; JSON on stdout.
 #include <cstdio>
 #include <filesystem>
 #include <string>

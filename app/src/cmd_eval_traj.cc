@@ -1,4 +1,4 @@
-// `asv eval traj`: trajectory metrics (issue 3; ARCHITECTURE.md command-line
+// `asv eval traj`: trajectory metrics (ARCHITECTURE.md command-line
 // contract). ATE after Umeyama alignment and RPE, computed as the evo tool does
 // (datasets/include/asv/datasets/trajectory_metrics.h), as JSON on stdout.
 #include <cstdio>

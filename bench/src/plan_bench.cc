@@ -36,8 +36,28 @@ planning::RefineResult RunOurs(const planning::ValidityChecker& checker,
 
 }  // namespace
 
+Status ScenarioBenchOptions::Validate() const {
+  auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!start.allFinite() || !goal.allFinite()) return Status::InvalidInput("start and goal must be finite");
+  if (seeds < 1 || compare_seeds < 1) return Status::InvalidInput("seeds and compare_seeds must be >= 1");
+  if (!positive(budget_s)) return Status::InvalidInput("budget_s must be positive and finite");
+  if (!positive(resolution_m)) return Status::InvalidInput("resolution_m must be positive and finite");
+  if (!std::isfinite(lattice_m)) return Status::InvalidInput("lattice_m must be finite");
+  for (double b : compare_budgets_s) {
+    if (!positive(b)) return Status::InvalidInput("compare_budgets_s must be positive and finite");
+  }
+  return Status::Ok();
+}
+
+Status MovingAiBenchOptions::Validate() const {
+  if (count < 1) return Status::InvalidInput("count must be >= 1");
+  if (!(time_s > 0.0) || !std::isfinite(time_s)) return Status::InvalidInput("time_s must be positive and finite");
+  return Status::Ok();
+}
+
 Result<ScenarioBenchResult> RunScenarioBench(const Scenario& scenario,
                                              const ScenarioBenchOptions& options) {
+  ASV_RETURN_IF_ERROR(options.Validate());
   ScenarioBenchResult out;
   out.scenario = scenario.name;
   out.start = options.use_mission ? scenario.mission.start.p : options.start;
@@ -129,6 +149,7 @@ Result<ScenarioBenchResult> RunScenarioBench(const Scenario& scenario,
 
 Result<MovingAiBenchResult> RunMovingAiBench(const std::filesystem::path& scen_file,
                                              const MovingAiBenchOptions& options) {
+  ASV_RETURN_IF_ERROR(options.Validate());
   auto scen = planning::LoadMovingAiScenario(scen_file);
   if (!scen.ok()) return scen.status();
   std::filesystem::path map_path = scen_file.parent_path() / scen->map_name;

@@ -1,4 +1,4 @@
-// EuRoC ASL writer and reader (issue 2, "datasets"); layout in euroc.h.
+// EuRoC ASL writer and reader; layout in euroc.h.
 #include "asv/datasets/euroc.h"
 
 #include <algorithm>

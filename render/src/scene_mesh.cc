@@ -103,9 +103,18 @@ void BuildPlane(const Shape& s, const MeshOptions& o, Mesh* m) {
 
 }  // namespace
 
+Status MeshOptions::Validate() const {
+  if (!(texture_scale_m > 0) || !std::isfinite(texture_scale_m)) {
+    return Status::InvalidInput("texture_scale_m must be positive and finite");
+  }
+  if (!uv_offset.allFinite()) return Status::InvalidInput("uv_offset must be finite");
+  if (cylinder_segments < 3) return Status::InvalidInput("a cylinder needs at least 3 segments");
+  return Status::Ok();
+}
+
 Mesh BuildMesh(const Shape& shape, const MeshOptions& options) {
-  ASV_CHECK(options.texture_scale_m > 0, "texture_scale_m must be positive");
-  ASV_CHECK(options.cylinder_segments >= 3, "a cylinder needs at least 3 segments");
+  const Status valid = options.Validate();
+  ASV_CHECK(valid.ok(), "MeshOptions: " + valid.message());
   Mesh m;
   switch (shape.type) {
     case ShapeType::kBox: BuildBox(shape, options, &m); break;

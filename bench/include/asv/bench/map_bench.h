@@ -1,4 +1,4 @@
-// Mapping benchmark (issue 4, acceptance 4), shared by `asv bench map` and
+// Mapping benchmark, shared by `asv bench map` and
 // bench/map_bench.cc: the voxel grid side by side with OctoMap on the same
 // depth-camera cloud (indoor-test1, the paper's 752 x 480 camera, analytic ray
 // casts), at 0.1 m with rays to 10 m.
@@ -29,7 +29,7 @@ Result<DepthCloud> MakeIndoorDepthCloud(int stride, double max_range_m);
 
 // The same camera in plant-HH at (30, 14, 8) looking north (yaw 90 deg) at tank_a,
 // whose wall fills the image 8 to 9.5 m away: every ray is close to the 10 m range,
-// the long-ray case of the issue's "rays to 10 m".
+// the long-ray case of "rays to 10 m".
 Result<DepthCloud> MakePlantDepthCloud(int stride, double max_range_m);
 
 // scene "indoor" or "plant" (the two above).

@@ -1,5 +1,5 @@
-// Measuring code for `asv bench plan` and bench/plan_bench.cc (issue 5,
-// acceptance): first-solution times and cost after a budget on a scenario's map
+// Measuring code for `asv bench plan` and bench/plan_bench.cc:
+// first-solution times and cost after a budget on a scenario's map
 // with a reference optimum computed here, OMPL's planners side by side on the same
 // validity checker, and the Moving AI 3D voxel benchmark.
 #pragma once
@@ -45,6 +45,9 @@ struct ScenarioBenchOptions {
   // OMPL comparison: budgets (s) and seeds per planner and budget; empty: skipped.
   std::vector<double> compare_budgets_s = {0.005, 0.020, 0.100};
   int compare_seeds = 10;
+  // start / goal finite, seeds >= 1, budget_s and resolution_m positive and
+  // finite, lattice_m finite, compare budgets positive and finite, compare_seeds >= 1.
+  Status Validate() const;
 };
 
 struct PlannerCostRow {
@@ -80,6 +83,7 @@ struct MovingAiBenchOptions {
   int count = 200;        // the first N queries of the file
   double time_s = 0.100;  // Refine_RRT budget per query
   std::uint64_t seed = 1;
+  Status Validate() const;  // count >= 1, time_s positive and finite
 };
 
 struct MovingAiQueryResult {

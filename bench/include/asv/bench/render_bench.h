@@ -1,4 +1,4 @@
-// Render speed (issue 2, "Speed"): stereo pairs with depth read-back per second
+// Render speed: stereo pairs with depth read-back per second
 // at the rig's 752 x 480 for a scenario (indoor-test1), along its default
 // flight. Shared by bench/render_bench.cc (Google Benchmark) and
 // `asv bench render`.

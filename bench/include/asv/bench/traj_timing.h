@@ -1,5 +1,5 @@
 // Timing of the quintic trajectory supervisor (planning/quintic_trajectory.h),
-// shared by `asv bench traj` and bench/traj_bench.cc. Targets (issue 6): at most
+// shared by `asv bench traj` and bench/traj_bench.cc. Targets: at most
 // 2 us per segment and 50 us for a 20-waypoint trajectory, build only.
 #pragma once
 

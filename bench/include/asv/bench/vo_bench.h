@@ -1,4 +1,4 @@
-// Speed of one full VO step (issue 3, acceptance 7): feature extraction, stereo
+// Speed of one full VO step: feature extraction, stereo
 // and circular matching, triangulation, egomotion and the Kalman filter, i.e.
 // one VoPoseSource::Update on a rendered 752 x 480 rectified pair. Shared by
 // bench/vo_bench.cc (Google Benchmark) and `asv bench vo`.

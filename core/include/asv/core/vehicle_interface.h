@@ -1,4 +1,4 @@
-// The abstract vehicle seen by the executive (issue 6): the simulated vehicle
+// The abstract vehicle seen by the executive: the simulated vehicle
 // (sim::SimVehicle) and any real vehicle implement it, so the executive never
 // includes sim and sim never depends on the executive (ARCHITECTURE.md layering).
 // Frames: world W (z up), body B (x forward, y left, z up); T_W_B maps B into W.

@@ -1,4 +1,4 @@
-// EuRoC ASL ("MAV") sequence writer and reader (issue 2, "datasets").
+// EuRoC ASL ("MAV") sequence writer and reader.
 //
 // Layout (as in the EuRoC MAV data set, ETH Zurich ASL):
 //   <dir>/mav0/cam0|cam1/data/<t_ns>.png   8-bit grayscale images

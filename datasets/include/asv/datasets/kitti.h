@@ -1,4 +1,4 @@
-// KITTI odometry sequence reader (issue 2, "datasets").
+// KITTI odometry sequence reader.
 //
 // Layout (KITTI Vision Benchmark, odometry):
 //   <root>/sequences/NN/image_0/000000.png ...   left grayscale, rectified

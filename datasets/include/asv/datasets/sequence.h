@@ -1,5 +1,5 @@
-// A recorded stereo sequence, the common result of the EuRoC and KITTI readers
-// (issue 2, "datasets"). Images are not loaded here: frames carry file paths and
+// A recorded stereo sequence, the common result of the EuRoC and KITTI readers.
+// Images are not loaded here: frames carry file paths and
 // LoadGrayImage / LoadDepthImage read them on demand, so replay can skip and
 // count a single missing or unreadable frame.
 #pragma once

@@ -1,4 +1,4 @@
-// Trajectory metrics as the evo tool computes them (issue 3, "asv eval traj"):
+// Trajectory metrics as the evo tool computes them (`asv eval traj`):
 // time association, Umeyama alignment, ATE (APE of the translation part) and RPE.
 //
 // - Association (evo sync.associate_trajectories): each pose of the shorter

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "asv/core/geometry.h"
+#include "asv/core/status.h"
 
 namespace asv::render {
 
@@ -31,9 +32,12 @@ struct MeshOptions {
   // Cylinder facets around the axis; the chord error is r * (1 - cos(pi / n)),
   // 1.2 mm for r = 1 m at n = 64.
   int cylinder_segments = 64;
+  // texture_scale_m positive and finite, uv_offset finite, cylinder_segments >= 3.
+  Status Validate() const;
 };
 
-// Precondition: the shape is valid (positive extents, unit-length normal).
+// Preconditions: the shape is valid (positive extents, unit-length normal) and
+// options.Validate() is ok (aborts otherwise).
 Mesh BuildMesh(const Shape& shape, const MeshOptions& options);
 
 }  // namespace asv::render

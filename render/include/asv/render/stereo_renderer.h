@@ -1,4 +1,4 @@
-// The synthetic stereo rig (issue 2, "render"): renders a scenario's scene
+// The synthetic stereo rig: renders a scenario's scene
 // (core/scenario.h) offscreen with OSMesa/llvmpipe from a body pose T_W_B into
 // the left and right 8-bit grayscale images of a rectified rig and the metric
 // z-depth of the left camera.

@@ -1,5 +1,5 @@
 // Procedural, seamlessly tiling grayscale textures for the scene materials
-// (issue 2, "render": concrete, brick, rust, painted metal, noise). One tile
+// (concrete, brick, rust, painted metal, noise). One tile
 // covers `Material::texture_scale_m` metres of surface; the renderer repeats it
 // and filters it trilinearly through its mipmap chain.
 //
