@@ -1,6 +1,9 @@
 #include "micro_executors.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -40,6 +43,67 @@ class HoldExecutor final : public MicroExecutor {
     return {MicroStatus::kDone, {}};
   }
 };
+
+// Speed bound of a monitored flight in a map that keeps unknown space (the
+// trajectory's clock is slowed by the ratio of bounded to planned speed;
+// micro_t0 moves on):
+//  - stop inside observed-free space: v <= sqrt(2 a d_free), a the brake
+//    deceleration, d_free the observed-free distance ahead (FreeDistanceAhead);
+//    held still for kGovernorStallS the bound lets go for the rest of the
+//    trajectory (event unknown_stall): the camera cannot see there (a climb);
+//  - the clearance reaction's slow-down: while the hull's clearance on the map
+//    (estimated pose) is below the segment's md, v <= ms of that clearance (the
+//    segment-constraint rule, section 1.2), event clearance_low on entry.
+constexpr double kGovernorStallS = 3.0;
+
+double ClearanceSpeed(const SupervisorContext& ctx, SimTimeNs t, bool* low) {
+  *low = false;
+  const double md = ctx.SegmentMinDistance(t);
+  if (md < 0) return std::numeric_limits<double>::infinity();
+  const double clearance = ctx.grid->DistanceToObstacle(ctx.State().T_W_B.translation()) - ctx.opt.vehicle_radius_m;
+  if (!(clearance < md)) return std::numeric_limits<double>::infinity();
+  *low = true;
+  planning::ConstraintOptions co;
+  co.speed_min_mps = ctx.opt.speed_min_mps;
+  co.speed_max_mps = ctx.opt.speed_max_mps;
+  return planning::ConstraintFromDistance(std::max(0.0, clearance), co).max_speed_mps;
+}
+
+// Returns the rate of the trajectory's clock this tick (1: not slowed).
+double Govern(SupervisorContext& ctx, SimTimeNs t) {
+  const MicroSpec& m = ctx.micros.front();
+  const SimTimeNs prev = ctx.governor_t;
+  ctx.governor_t = t;
+  if (!m.monitored || !ctx.MapKeepsUnknown() || prev < 0 || t <= prev) return 1.0;
+  const double dt = NsToSeconds(t - prev);
+  const double a = ctx.opt.brake_decel_mps2;
+  const double v = ctx.traj->Sample(Elapsed(ctx, t)).v_W.norm();
+  double v_free = std::numeric_limits<double>::infinity();
+  if (!ctx.governor_released) {
+    const double look = ctx.opt.vehicle_radius_m + v * v / (2 * a) + ctx.grid->resolution();
+    v_free = std::sqrt(2 * a * std::max(0.0, ctx.FreeDistanceAhead(t, look)));
+  }
+  bool low = false;
+  const double v_clear = ClearanceSpeed(ctx, t, &low);
+  if (low && !ctx.clearance_low) {
+    ctx.log->Emit(t, "clearance_low").Add("micro", m.name).Add("md_m", ctx.SegmentMinDistance(t))
+        .Add("speed_mps", v_clear).Add("reaction", std::string("slow_down"));
+  }
+  ctx.clearance_low = low;
+  const double v_allow = std::min(v_free, v_clear);
+  if (!(v > v_allow)) {
+    ctx.governor_stall_s = 0.0;
+    return 1.0;
+  }
+  const double rate = v_allow / v;
+  ctx.micro_t0 += SecondsToNs(dt * (1.0 - rate));
+  ctx.governor_stall_s = (rate < 1e-3 && v_free <= v_clear) ? ctx.governor_stall_s + dt : 0.0;
+  if (ctx.governor_stall_s >= kGovernorStallS) {
+    ctx.governor_released = true;
+    ctx.log->Emit(t, "unknown_stall").Add("micro", m.name).Add("held_s", ctx.governor_stall_s);
+  }
+  return rate;
+}
 
 class TrajectoryExecutor final : public MicroExecutor {
  public:
@@ -81,8 +145,15 @@ class TrajectoryExecutor final : public MicroExecutor {
   }
   MicroOutcome Step(SupervisorContext& ctx, SimTimeNs t) const override {
     const MicroSpec& m = ctx.micros.front();
+    const double rate = Govern(ctx, t);
     const double te = Elapsed(ctx, t);
     Reference r = ctx.traj->Sample(te);
+    if (rate < 1.0) {
+      // Slowed: the reference moves at the bounded speed.
+      r.v_W *= rate;
+      r.a_W *= rate * rate;
+      r.yaw_rate *= rate;
+    }
     r.contact_force_N = m.contact_force_N;
     ctx.vehicle->SendReference(r);
     ctx.last_ref = r;

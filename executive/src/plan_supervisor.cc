@@ -51,6 +51,7 @@ Status PlanSupervisorOptions::Validate() const {
   if (!(max_acc_mps2 > 0 && max_yaw_rate > 0)) return Status::InvalidInput("limits must be positive");
   if (!(brake_time_s > 0 && escape_time_s > brake_time_s)) return Status::InvalidInput("need 0 < T_b < T_e");
   if (!(plan_timeout_s > 0) || plan_max_solves < 1) return Status::InvalidInput("planning budget must be positive");
+  if (!(pose_degrade_dwell_s >= 0) || !(pose_recover_dwell_s >= 0)) return Status::InvalidInput("pose dwell times must be >= 0");
   if (!(brake_decel_mps2 > 0) || !(replan_time_s > 0)) return Status::InvalidInput("brake deceleration and t_rp must be positive");
   if (!(vehicle_radius_m > 0) || !(min_distance_m >= 0) || !(approach_min_distance_m >= 0) || !(monitor_clearance_m >= 0))
     return Status::InvalidInput("vehicle radius > 0 and distances >= 0 required");
@@ -67,7 +68,9 @@ struct PlanSupervisor::Impl {
   std::optional<MacroResult> pending_result;
   bool teleop = false;
   Eigen::Vector4d teleop_v = Eigen::Vector4d::Zero();
-  bool pose_degraded = false;
+  bool pose_degraded = false;   // after the hysteresis
+  bool pose_reported = false;   // as last reported by the pose source
+  SimTimeNs pose_reported_since = 0;
   double md_m = -1.0;  // required_clearance_m()
 
   void Finish(bool ok, const std::string& msg) {
@@ -160,7 +163,24 @@ struct PlanSupervisor::Impl {
     return std::nullopt;
   }
 
+  // The hysteresis of the pose's health: a reported change takes effect once
+  // it has lasted its dwell time.
+  void UpdatePoseHealth(SimTimeNs t) {
+    if (pose_reported == pose_degraded) return;
+    const double dwell = pose_reported ? ctx.opt.pose_degrade_dwell_s : ctx.opt.pose_recover_dwell_s;
+    if (NsToSeconds(t - pose_reported_since) + 1e-9 < dwell) return;
+    pose_degraded = pose_reported;
+    if (pose_degraded) {
+      reactions.OnPoseDegraded(t, teleop);
+    } else if (reactions.pose_hold()) {
+      reactions.OnPoseRecovered(t, action.has_value());
+    } else {
+      ctx.log->Emit(t, "pose_recovered").Add("reaction", std::string("none"));
+    }
+  }
+
   std::optional<MacroResult> Step(SimTimeNs t) {
+    UpdatePoseHealth(t);
     if (teleop) {
       reactions.StepTeleop(t, teleop_v);
       md_m = -1.0;
@@ -245,17 +265,13 @@ void PlanSupervisor::OnMapUpdated(SimTimeNs t) {
   if (auto e = d.reactions.OnMapUpdated(t)) d.Apply(t, std::move(*e));
 }
 
-void PlanSupervisor::SetPoseDegraded(SimTimeNs t, bool degraded) {
+void PlanSupervisor::SetPoseDegraded(SimTimeNs t, bool reported) {
   Impl& d = *impl_;
-  if (degraded == d.pose_degraded) return;
-  d.pose_degraded = degraded;
-  if (degraded) {
-    d.reactions.OnPoseDegraded(t, d.teleop);
-  } else if (d.reactions.pose_hold()) {
-    d.reactions.OnPoseRecovered(t, d.action.has_value());
-  } else {
-    d.ctx.log->Emit(t, "pose_recovered").Add("reaction", std::string("none"));
+  if (reported != d.pose_reported) {
+    d.pose_reported = reported;
+    d.pose_reported_since = t;
   }
+  d.UpdatePoseHealth(t);
 }
 
 bool PlanSupervisor::pose_degraded() const { return impl_->pose_degraded; }

@@ -20,6 +20,24 @@ planning::RepTimeEstimator FixedRepTime(double s) {
 
 std::string Xyz(const Eigen::Vector3d& p) { return fmt::format("{:.2f},{:.2f},{:.2f}", p.x(), p.y(), p.z()); }
 
+// Every sample (half a cube apart) of the path at an arc length beyond the
+// vehicle radius keeps UnknownClearance() from unknown cubes.
+bool PathClearOfUnknown(const SupervisorContext& c, const Path& path) {
+  const double h = 0.5 * c.grid->resolution();
+  double s0 = 0.0;
+  for (size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector3d a = path[i - 1].p, b = path[i].p;
+    const double len = (b - a).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / h)));
+    for (int k = 0; k <= n; ++k) {
+      if (s0 + len * k / n < c.opt.vehicle_radius_m) continue;
+      if (!c.ClearOfUnknown(a + (b - a) * (static_cast<double>(k) / n))) return false;
+    }
+    s0 += len;
+  }
+  return true;
+}
+
 }  // namespace
 
 Status ReactionControllerOptions::Validate() const {
@@ -81,6 +99,7 @@ std::optional<QueueEdit> ReactionController::OnMapUpdated(SimTimeNs t) {
   // monitor's clearance is smaller and would let the path end beside an object.
   if (c.FrontIsEscapeBeforePlan() && c.grid->DistanceToObstacle(m.goal.p) < c.checker->required_clearance())
     return DropEscape(t, "target_too_close");
+  if (auto e = CheckHullClearance(t)) return e;
   // v_mean: the speed along the path now (the reference's), at least the
   // minimum speed; the whole trajectory's average would include the
   // acceleration phases and overstate t_ttc.
@@ -120,6 +139,33 @@ std::optional<QueueEdit> ReactionController::OnMapUpdated(SimTimeNs t) {
   ++c.stats.nr;
   const double v = c.last_ref.v_W.norm();
   c.log->Emit(t, "brake").Add("speed_mps", v).Add("stop_distance_m", v * v / (2 * options_.brake_decel_mps2));
+  return BrakeThenHover(true, PlanToMicro(m.goal, m.cautious));
+}
+
+std::optional<QueueEdit> ReactionController::CheckHullClearance(SimTimeNs t) {
+  SupervisorContext& c = *ctx_;
+  if (!c.MapKeepsUnknown()) return std::nullopt;
+  const double md = c.SegmentMinDistance(t);
+  if (md < 0) return std::nullopt;
+  const Eigen::Vector3d p = c.State().T_W_B.translation();
+  const double d = c.grid->DistanceToObstacle(p);
+  const double clearance = d - c.opt.vehicle_radius_m;
+  // Below md the trajectory slows down (micro_executors.cc); inside the
+  // planner's clearance as well, the vehicle brakes, hovers and plans again
+  // from where it stopped, backing off first.
+  if (!(clearance < md) || !(d < c.checker->required_clearance())) return std::nullopt;
+  const MicroSpec& m = c.micros.front();
+  const bool escape = c.FrontIsEscapeBeforePlan();
+  ++c.stats.n_brake;
+  ++c.stats.nr;
+  c.stats.replan_points.push_back(p);
+  c.log->Emit(t, "clearance_low")
+      .Add("clearance_m", clearance)
+      .Add("md_m", md)
+      .Add("micro", m.name)
+      .Add("reaction", std::string("brake_back_off"));
+  c.clearance_low = false;
+  if (escape) return BrakeThenHover(true, std::nullopt);  // the plan to the goal is queued after the escape
   return BrakeThenHover(true, PlanToMicro(m.goal, m.cautious));
 }
 
@@ -169,8 +215,18 @@ std::optional<QueueEdit> ReactionController::TryEscape(SimTimeNs t, const PathEv
   // beside an object the camera has not seen: targets in cubes the camera's
   // rays crossed (observed free) come first.
   const mapping::VoxelGrid* grid = c.grid;
-  if (grid->options().initial_state == mapping::CellState::kUnknown)
+  if (c.MapKeepsUnknown()) {
+    // Nothing flies into space it has not seen: the target lies in an
+    // observed-free cube and keeps the clearance from unknown cubes out to the
+    // stop distance, and so does every point of the path beyond the hull's own
+    // sphere at the start. No such escape: the caller brakes and hovers.
+    const SupervisorContext* cp = &c;
     eo.preferred = [grid](const Eigen::Vector3d& p) { return grid->StateAt(p) == mapping::CellState::kFree; };
+    eo.admissible = [grid, cp](const Eigen::Vector3d& p) {
+      return grid->StateAt(p) == mapping::CellState::kFree && cp->ClearOfUnknown(p);
+    };
+    eo.path_admissible = [cp](const Path& path) { return PathClearOfUnknown(*cp, path); };
+  }
   const auto t0 = WallClock::now();
   auto es = planning::Escape(*c.solver, *c.checker, *c.cost, c.last_ref.p_W, c.last_ref.yaw_rad, hit.q_obs, eo);
   const double wall = WallSeconds(t0, WallClock::now());

@@ -45,7 +45,11 @@ class ReactionController {
 
   // Path monitor after a map update: the reaction to an obstacle on the
   // remaining path of a monitored flight to a goal (or to an escape target
-  // the map now holds too close to an obstacle), nullopt when none.
+  // the map now holds too close to an obstacle), nullopt when none. In a map
+  // that keeps unknown space, also the reaction to the hull's clearance
+  // falling below the segment's md (brake, hover, plan again with a back-off),
+  // and escapes only to observed-free targets along paths clear of unknown
+  // cubes (else a brake).
   std::optional<QueueEdit> OnMapUpdated(SimTimeNs t);
 
   // Degraded pose: brake (when moving), then hover where the vehicle stopped;
@@ -78,6 +82,9 @@ class ReactionController {
                                      double v_mean);
   std::optional<QueueEdit> TryEscape(SimTimeNs t, const PathEvent& hit);
   bool SuspendsOnDegradedPose() const;
+  // In a map that keeps unknown space: the hull's clearance on the map from
+  // the estimated pose below the running segment's md (event clearance_low).
+  std::optional<QueueEdit> CheckHullClearance(SimTimeNs t);
 
   SupervisorContext* ctx_;
   ReactionControllerOptions options_;

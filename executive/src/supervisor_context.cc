@@ -1,6 +1,8 @@
 #include "supervisor_context.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -161,6 +163,56 @@ void SupervisorContext::ClearTrajectory() {
   traj.reset();
   traj_path.clear();
   traj_cst.clear();
+  governor_t = -1;
+  governor_stall_s = 0.0;
+  governor_released = false;
+  clearance_low = false;
+}
+
+bool SupervisorContext::MapKeepsUnknown() const {
+  return grid->options().initial_state == mapping::CellState::kUnknown;
+}
+
+double SupervisorContext::StopDistance() const {
+  return opt.speed_max_mps * opt.speed_max_mps / (2.0 * opt.brake_decel_mps2);
+}
+
+double SupervisorContext::UnknownClearance() const { return checker->required_clearance() + StopDistance(); }
+
+bool SupervisorContext::ClearOfUnknown(const Eigen::Vector3d& p) const {
+  const double need = UnknownClearance();
+  return grid->DistanceToUnknown(p, need + grid->resolution()) >= need;
+}
+
+double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m) const {
+  if (!traj) return std::numeric_limits<double>::infinity();
+  const auto& knots = traj->Knots();
+  const double skip = opt.vehicle_radius_m;
+  const double h = 0.5 * grid->resolution();
+  const Eigen::Vector3d origin = traj_path.empty() ? last_ref.p_W : traj_path.front().p;
+  Eigen::Vector3d a = last_ref.p_W;
+  double s0 = 0.0;
+  for (size_t i = static_cast<size_t>(TrajectorySegment(t)) + 1; i < knots.size() && s0 <= look_m; ++i) {
+    const Eigen::Vector3d b = knots[i];
+    const double len = (b - a).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / h)));
+    for (int k = 1; k <= n; ++k) {
+      const double s = s0 + len * k / n;
+      if (s > look_m) break;
+      const Eigen::Vector3d q = a + (b - a) * (static_cast<double>(k) / n);
+      if ((q - origin).norm() < skip) continue;  // the hull's sphere where the trajectory began
+      if (grid->StateAt(q) == mapping::CellState::kUnknown) return std::max(0.0, s - skip);
+    }
+    s0 += len;
+    a = b;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+double SupervisorContext::SegmentMinDistance(SimTimeNs t) const {
+  if (!traj || traj_cst.empty()) return -1.0;
+  const size_t seg = std::min(static_cast<size_t>(TrajectorySegment(t)), traj_cst.size() - 1);
+  return traj_cst[seg].min_distance_m;
 }
 
 }  // namespace asv::executive

@@ -81,6 +81,12 @@ struct SupervisorContext {
   bool have_ref = false;
   std::uint64_t query = 0;  // counter of seeded planning queries
   bool in_reaction = false;
+  // Speed bound of the running trajectory (StepGoverned): the time of the
+  // previous tick, how long it has been held still, and whether it was let go.
+  SimTimeNs governor_t = -1;
+  double governor_stall_s = 0.0;
+  bool governor_released = false;
+  bool clearance_low = false;  // the hull's clearance is below the segment's md
 
   VehicleState State() const { return vehicle->State(); }
   Waypoint Pose() const;
@@ -113,6 +119,27 @@ struct SupervisorContext {
   int TrajectorySegment(SimTimeNs t) const;
   // Clears the running trajectory (and its path and constraints).
   void ClearTrajectory();
+
+  // True when the map keeps unknown space (never-observed cubes are unknown:
+  // vision runs); the reactions that keep away from unknown space apply then.
+  bool MapKeepsUnknown() const;
+  // The distance the vehicle needs to stop from the mission's top speed with
+  // its brake, metres: v_max^2 / (2 brake_decel).
+  double StopDistance() const;
+  // Clearance a target or path point keeps from unknown cubes: the planner's
+  // required clearance out to the stop distance, metres.
+  double UnknownClearance() const;
+  // Whether the grid holds no unknown cube within UnknownClearance() of p.
+  bool ClearOfUnknown(const Eigen::Vector3d& p) const;
+  // Observed-free distance ahead along the rest of the running trajectory
+  // from the reference, metres: the arc length to the first sample (every
+  // half cube) in an unknown cube, less the vehicle radius, 0 when closer;
+  // samples inside the hull's sphere where the trajectory began (which a
+  // forward camera cannot have observed) are skipped; +inf when none lies
+  // within `look_m`.
+  double FreeDistanceAhead(SimTimeNs t, double look_m) const;
+  // md of the running trajectory's segment now, negative when it has no constraints.
+  double SegmentMinDistance(SimTimeNs t) const;
 };
 
 }  // namespace asv::executive

@@ -241,6 +241,7 @@ Result<EscapeResult> Escape(RrtSolver& solver, const ValidityChecker& checker,
     const double r = rng.Uniform(options.min_radius_m, options.max_radius_m);
     const Eigen::Vector3d p = q_c + dir * r;
     if (!checker.StateValid(p) || checker.Clearance(p) < options.target_margin_m) continue;
+    if (options.admissible && !options.admissible(p)) continue;
     const double d_obs = (p - q_obs).norm();
     if (d_obs < options.min_obstacle_distance_m) continue;
     // Prefer far from the obstacle, close to the current heading, and short.
@@ -258,8 +259,10 @@ Result<EscapeResult> Escape(RrtSolver& solver, const ValidityChecker& checker,
   EscapeResult out;
   for (const Candidate& c : cands) {
     if (checker.MotionValid(q_c, c.p)) {
+      Path straight = MakePath({q_c, c.p}, yaw_c_rad, yaw_c_rad);
+      if (options.path_admissible && !options.path_admissible(straight)) continue;
       out.target = Waypoint{c.p, yaw_c_rad};
-      out.path = MakePath({q_c, c.p}, yaw_c_rad, yaw_c_rad);
+      out.path = std::move(straight);
       out.straight = true;
       return out;
     }
@@ -271,6 +274,7 @@ Result<EscapeResult> Escape(RrtSolver& solver, const ValidityChecker& checker,
     RefineResult r = RefineRrt(solver, checker, cost, start, target,
                                StopCondition::Timeout(options.plan_timeout_s), ro);
     if (r.summary.status == SolveStatus::kExact) {
+      if (options.path_admissible && !options.path_admissible(r.path)) continue;
       out.target = target;
       out.path = std::move(r.path);
       return out;

@@ -221,5 +221,40 @@ TEST(Escape, PreferredTargetsComeFirst) {
   EXPECT_TRUE(e2->target.p.isApprox(e0->target.p));
 }
 
+// Admissibility is a hard filter: with only targets right of y = 4 admissible
+// every escape goes there; with a path predicate that refuses every path, or
+// no admissible target, the escape fails (the caller brakes) instead of
+// falling back on the plain choice.
+TEST(Escape, AdmissibleTargetsAndPathsOnly) {
+  BlockedCorridor w;
+  const V q_c(12.5, 5, 2), q_obs(13.5, 5, 2);
+  EscapeOptions right;
+  right.admissible = [](const V& p) { return p.y() < 4.0; };
+  auto e1 = Escape(*w.solver, *w.checker, *w.cost, q_c, 0.0, q_obs, right);
+  ASSERT_TRUE(e1.ok()) << e1.status().message();
+  EXPECT_LT(e1->target.p.y(), 4.0);
+  EscapeOptions nowhere;
+  nowhere.admissible = [](const V&) { return false; };
+  EXPECT_FALSE(Escape(*w.solver, *w.checker, *w.cost, q_c, 0.0, q_obs, nowhere).ok());
+  EscapeOptions no_path;
+  no_path.path_admissible = [](const Path&) { return false; };
+  EXPECT_FALSE(Escape(*w.solver, *w.checker, *w.cost, q_c, 0.0, q_obs, no_path).ok());
+}
+
+TEST(ReplanOptions, EveryOptionsStructValidates) {
+  EXPECT_TRUE(ReplanOptions{}.Validate().ok());
+  EXPECT_TRUE(EscapeOptions{}.Validate().ok());
+  EXPECT_TRUE(RepTimeEstimator::Options{}.Validate().ok());
+  EscapeOptions e;
+  e.max_radius_m = 0.5;  // below the minimum radius
+  EXPECT_FALSE(e.Validate().ok());
+  ReplanOptions r;
+  r.deviation.max_range_m = 0.0;
+  EXPECT_FALSE(r.Validate().ok());
+  RepTimeEstimator::Options t;
+  t.initial_s = 10.0;  // above max_s
+  EXPECT_FALSE(t.Validate().ok());
+}
+
 }  // namespace
 }  // namespace asv::planning

@@ -82,6 +82,17 @@ struct PlanSupervisorOptions {
   // Normal push while docked and sliding (the primitive supervisor's default:
   // docking succeeds once the force stays within 2 N of it for 1 s).
   double contact_force_N = 5.0;
+  // Hysteresis of the pose's health (SetPoseDegraded): the pose counts as
+  // degraded once the source has reported it degraded for degrade_dwell_s
+  // without a break, and as recovered once it has reported it good for
+  // recover_dwell_s without a break. At 15 Hz, 0.1 s is the third degraded
+  // frame in a row (one or two dropped frames do not brake; the held estimate
+  // lags the vehicle by at most 0.13 s x 0.3 m/s = 4 cm, inside the free-flight
+  // tracking tolerance); 1.0 s is 15 good frames in a row, the time the
+  // odometry needs to settle on a new keyframe, so a pose that drops in and out
+  // is one reaction, not one per drop-out. 0 and 0: every change counts.
+  double pose_degrade_dwell_s = 0.1;
+  double pose_recover_dwell_s = 1.0;
   std::uint64_t seed = 1;
   Status Validate() const;
 };
@@ -142,7 +153,8 @@ class PlanSupervisor {
   // vehicle is: a monitored flight to a goal is planned again on the current
   // map (a replanning episode), another trajectory flies its remaining
   // waypoints. Contact primitives and teleoperation are left running. Events:
-  // pose_degraded, pose_recovered (with the reaction).
+  // pose_degraded, pose_recovered (with the reaction). The changes pass the
+  // options' hysteresis (dwell times) first.
   void SetPoseDegraded(SimTimeNs t, bool degraded);
   bool pose_degraded() const;
   // One control tick: sends the reference; returns the result of the running

@@ -161,6 +161,12 @@ struct EscapeOptions {
   // their score: e.g. targets in cubes observed free, so that a map that keeps
   // unknown space retreats into space the camera has seen.
   std::function<bool(const Eigen::Vector3d&)> preferred;
+  // When set, only targets for which it is true are candidates, and only a
+  // path (straight or planned) for which `path_admissible` is true (when set)
+  // is taken: e.g. targets and paths that keep the clearance from unknown
+  // space as well as from obstacles. No admissible candidate: the escape fails.
+  std::function<bool(const Eigen::Vector3d&)> admissible;
+  std::function<bool(const Path&)> path_admissible;
   Status Validate() const;
 };
 
@@ -174,7 +180,7 @@ struct EscapeResult {
 // `options.preferred` accepts first, then the one that deviates least from the
 // current heading and lies farthest from the obstacle) and a path to it: the
 // straight segment when valid, else a Refine_RRT path. Fails when no candidate
-// is valid.
+// is valid (and admissible, with a admissible path).
 Result<EscapeResult> Escape(RrtSolver& solver, const ValidityChecker& checker,
                             const CostModel& cost, const Eigen::Vector3d& q_c, double yaw_c_rad,
                             const Eigen::Vector3d& q_obs, const EscapeOptions& options);

@@ -1,0 +1,244 @@
+// The plan supervisor's reactions on an ideal vehicle (it is where its last
+// reference put it, at the reference's velocity): the pose-health hysteresis,
+// the speed bound in a map that keeps unknown space, escapes only into
+// observed-free space and the clearance reaction. No simulator: the vehicle
+// and the map are set up by the test.
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "asv/core/pose.h"
+#include "asv/executive/plan_supervisor.h"
+#include "asv/mapping/voxel_grid.h"
+
+namespace asv::executive {
+namespace {
+
+class IdealVehicle final : public VehicleInterface {
+ public:
+  explicit IdealVehicle(const Eigen::Vector3d& p) { state_.T_W_B = PoseFromYaw(p, 0.0); }
+  VehicleState State() const override { return state_; }
+  Status SetMode(ControlMode m) override {
+    state_.mode = m;
+    return Status::Ok();
+  }
+  void SendReference(const Reference& r) override {
+    // The brake stops where it is; every other mode tracks the reference.
+    if (state_.mode == ControlMode::kBrake) {
+      state_.v_W.setZero();
+      return;
+    }
+    state_.T_W_B = PoseFromYaw(r.p_W, r.yaw_rad);
+    state_.v_W = r.v_W;
+  }
+
+ private:
+  VehicleState state_;
+};
+
+constexpr SimTimeNs kTick = 10'000'000;  // 100 Hz
+constexpr SimTimeNs kFrame = 66'666'667;  // 15 Hz perception
+
+const Aabb kBounds{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(8, 4, 3)};
+
+mapping::VoxelGridOptions GridOptions(bool keeps_unknown) {
+  mapping::VoxelGridOptions g;
+  g.max_distance_m = 2.0;
+  if (keeps_unknown) g.initial_state = mapping::CellState::kUnknown;
+  return g;
+}
+
+// Marks every cube of the box [lo, hi] with state s.
+void Fill(mapping::VoxelGrid* grid, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, mapping::CellState s) {
+  std::vector<Eigen::Vector3d> pts;
+  const double h = grid->resolution();
+  for (double x = lo.x(); x <= hi.x() + 1e-9; x += h)
+    for (double y = lo.y(); y <= hi.y() + 1e-9; y += h)
+      for (double z = lo.z(); z <= hi.z() + 1e-9; z += h) pts.emplace_back(x, y, z);
+  grid->SetStates(pts, s);
+}
+
+struct Flight {
+  Flight(bool keeps_unknown, const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+         PlanSupervisorOptions o = {})
+      : vehicle(start), grid(GridOptions(keeps_unknown)) {
+    o.seed = 5;
+    vehicle.SetMode(ControlMode::kHover);
+    ps = std::make_unique<PlanSupervisor>(&grid, kBounds, &vehicle, &log, o);
+    action.id = 1;
+    action.kind = MacroKind::kMoveTo;
+    action.goal = GoalKind::kGoTo;
+    action.args.pose = Waypoint{goal, 0.0};
+  }
+  void Start() { ps->Start(t, action); }
+  // Runs until `until` (or the macro-action's end); `each_frame` at 15 Hz.
+  template <typename F>
+  void Run(SimTimeNs until, F each_frame) {
+    for (; t < until && !result; t += kTick) {
+      if (t >= next_frame) {
+        each_frame(t);
+        ps->OnMapUpdated(t);
+        next_frame += kFrame;
+      }
+      result = ps->Step(t);
+    }
+  }
+  void Run(SimTimeNs until) {
+    Run(until, [](SimTimeNs) {});
+  }
+  int Count(const std::string& type) const { return log.Count(type); }
+  Eigen::Vector3d p() const { return vehicle.State().T_W_B.translation(); }
+
+  IdealVehicle vehicle;
+  mapping::VoxelGrid grid;
+  EventLog log;
+  std::unique_ptr<PlanSupervisor> ps;
+  MacroAction action;
+  SimTimeNs t = 0;
+  SimTimeNs next_frame = 0;
+  std::optional<MacroResult> result;
+};
+
+// ---- Hysteresis -----------------------------------------------------------
+
+// A pose that drops out for one frame in two (a single degraded frame
+// between good ones) never lasts the 0.1 s dwell: no reaction at all.
+TEST(PoseHysteresis, SingleFrameDropOutsDoNotBrake) {
+  Flight f(false, {1, 2, 1}, {5, 2, 1});
+  f.Start();
+  int frame = 0;
+  f.Run(SecondsToNs(60), [&](SimTimeNs t) { f.ps->SetPoseDegraded(t, t > SecondsToNs(2) && (frame++ % 2) == 0); });
+  EXPECT_EQ(f.Count("pose_degraded"), 0);
+  ASSERT_TRUE(f.result.has_value());
+  EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+}
+
+// Drop-outs of 3 frames with one good frame between them for 3 s: one brake
+// (the first run of 3 lasts the dwell), one recovery 1 s after the last drop-out,
+// where the per-change policy reacted at every drop-out.
+TEST(PoseHysteresis, FlickeringPoseGetsOneReaction) {
+  for (const bool hysteresis : {true, false}) {
+    PlanSupervisorOptions o;
+    if (!hysteresis) o.pose_degrade_dwell_s = o.pose_recover_dwell_s = 0.0;
+    Flight f(false, {1, 2, 1}, {5, 2, 1}, o);
+    f.Start();
+    int frame = 0;
+    const SimTimeNs t_on = SecondsToNs(3), t_off = SecondsToNs(6);
+    SimTimeNs t_recovered = -1;
+    f.Run(SecondsToNs(60), [&](SimTimeNs t) {
+      const bool flicker = t >= t_on && t < t_off;
+      f.ps->SetPoseDegraded(t, flicker && (frame++ % 4) != 3);
+      if (t_recovered < 0 && f.Count("pose_recovered") > 0) t_recovered = t;
+    });
+    ASSERT_TRUE(f.result.has_value());
+    EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+    if (hysteresis) {
+      EXPECT_EQ(f.Count("pose_degraded"), 1);
+      EXPECT_EQ(f.Count("pose_recovered"), 1);
+      // The recovery waited for 1 s of good frames after the flicker.
+      EXPECT_GE(NsToSeconds(t_recovered - t_off), 1.0 - 1e-6);
+    } else {
+      EXPECT_GE(f.Count("pose_degraded"), 10);
+    }
+  }
+}
+
+// ---- Nothing flies into space it has not seen ---------------------------
+
+// The map keeps unknown space; only x <= 3 m is observed free. The flight to
+// x = 6 stops with the hull's sphere short of the unknown (reference at most
+// 3 - radius + half a cube), waits there while the map stays as it is, and
+// flies on once the rest is observed free.
+TEST(UnknownSpace, SpeedBoundStopsTheVehicleBeforeUnobservedSpace) {
+  Flight f(true, {1, 2, 1}, {6, 2, 1});
+  Fill(&f.grid, {0.05, 0.05, 0.05}, {3.0, 3.95, 2.95}, mapping::CellState::kFree);
+  f.Start();
+  double max_x = 0.0;
+  // At 0.3 m/s the edge is reached after about 13 s; 2 s later (within the
+  // 3 s the bound holds before it lets go) the vehicle must still be there.
+  f.Run(SecondsToNs(15), [&](SimTimeNs) { max_x = std::max(max_x, f.p().x()); });
+  const double radius = PlanSupervisorOptions{}.vehicle_radius_m;
+  EXPECT_LE(max_x, 3.0 + 0.05 - radius + 0.05);
+  EXPECT_GT(max_x, 2.0);  // it flew up to the edge
+  EXPECT_FALSE(f.result.has_value());
+  EXPECT_LT(f.vehicle.State().v_W.norm(), 1e-6);  // held still
+  Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+  f.Run(SecondsToNs(80));
+  ASSERT_TRUE(f.result.has_value());
+  EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+  EXPECT_EQ(f.Count("unknown_stall"), 0);
+  EXPECT_LT((f.p() - f.action.args.pose.p).norm(), 0.15);
+}
+
+// An obstacle appears on the path in the escape band (T_b < t_ttc <= T_e).
+// Observed-free space is only the 0.6 m wide corridor the vehicle flies in:
+// no escape target keeps the clearance from unknown cubes, so the vehicle
+// brakes and hovers instead of escaping. With the whole room observed free
+// the same obstacle is escaped from.
+TEST(UnknownSpace, NoEscapeIntoUnobservedSpace) {
+  for (const bool corridor_only : {true, false}) {
+    Flight f(true, {1, 2, 1}, {6, 2, 1});
+    if (corridor_only) {
+      Fill(&f.grid, {0.05, 1.75, 0.75}, {7.95, 2.25, 1.25}, mapping::CellState::kFree);
+    } else {
+      Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+    }
+    f.Start();
+    bool placed = false;
+    f.Run(SecondsToNs(40), [&](SimTimeNs) {
+      // Once near full speed past x = 2.5 (about 0.27 m/s): a wall across the
+      // path 0.6 m ahead, t_ttc about 2.2 s.
+      if (!placed && f.p().x() > 2.5) {
+        placed = true;
+        const double x = f.p().x() + 0.6 + PlanSupervisorOptions{}.monitor_clearance_m;
+        Fill(&f.grid, {x, 1.0, 0.3}, {x + 0.2, 3.0, 2.0}, mapping::CellState::kObstacle);
+      }
+    });
+    ASSERT_TRUE(placed);
+    if (corridor_only) {
+      EXPECT_EQ(f.Count("escape"), 0);
+      EXPECT_GE(f.Count("escape_failed"), 1);
+      EXPECT_GE(f.Count("brake"), 1);
+    } else {
+      EXPECT_GE(f.Count("escape"), 1);
+    }
+  }
+}
+
+// ---- Clearance reaction ----------------------------------------------------
+
+// An obstacle mapped beside the path (off it by more than the monitor's
+// clearance, so not "on the path"): the hull's clearance falls below the
+// segment's md and the flight slows down to the speed the clearance allows.
+TEST(ClearanceReaction, SlowsDownWhenTheHullClearanceFallsBelowMd) {
+  Flight f(true, {1, 2, 1}, {6, 2, 1});
+  Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+  f.Start();
+  bool placed = false;
+  double v_max_after = 0.0;
+  SimTimeNs t_placed = 0;
+  f.Run(SecondsToNs(60), [&](SimTimeNs t) {
+    if (!placed && f.p().x() > 2.0) {
+      placed = true;
+      t_placed = t;
+      // A wall along the path 0.55 m to its side (centre to cube centre).
+      Fill(&f.grid, {2.0, 2.55, 0.3}, {5.0, 2.65, 2.0}, mapping::CellState::kObstacle);
+    }
+    if (placed && t > t_placed + SecondsToNs(0.5) && f.p().x() < 4.5) v_max_after = std::max(v_max_after, f.vehicle.State().v_W.norm());
+  });
+  ASSERT_TRUE(placed);
+  EXPECT_GE(f.Count("clearance_low"), 1);
+  // Beside the wall: ms of the clearance 0.55 - 0.367 = 0.18 m is
+  // max(0.1, 0.5 x 0.18) = 0.1 m/s.
+  // The clock's rate is set from the speed at the start of the tick: within
+  // max_acc x one tick (0.3 m/s^2 x 10 ms = 3 mm/s).
+  EXPECT_LE(v_max_after, 0.1 + 0.003);
+  ASSERT_TRUE(f.result.has_value());
+  EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+  EXPECT_EQ(f.Count("obstacle_on_path"), 0);
+}
+
+}  // namespace
+}  // namespace asv::executive
