@@ -83,12 +83,12 @@ Status TrajectoryOptions::Validate() const {
   return Status::Ok();
 }
 
-Result<QuinticTrajectory> QuinticTrajectory::Build(const std::vector<Eigen::Vector3d>& points,
-                                                   const std::vector<double>& yaws_rad,
-                                                   const std::vector<double>& segment_max_speed_mps,
-                                                   const TrajectoryOptions& options,
-                                                   const std::optional<TrajectoryStart>& start) {
-  ASV_RETURN_IF_ERROR(options.Validate());
+namespace {
+
+// The inputs of Build, checked (sizes agree, everything finite, speeds > 0).
+Status CheckBuildInputs(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& yaws_rad,
+                        const std::vector<double>& segment_max_speed_mps,
+                        const std::optional<TrajectoryStart>& start) {
   if (points.empty() || (points.size() < 2 && !start))
     return Status::InvalidInput("trajectory: need at least 2 waypoints (or a start state and 1)");
   if (!yaws_rad.empty() && yaws_rad.size() != points.size())
@@ -107,6 +107,52 @@ Result<QuinticTrajectory> QuinticTrajectory::Build(const std::vector<Eigen::Vect
   if (start && !(start->p_W.allFinite() && start->v_W.allFinite() && start->a_W.allFinite() &&
                  std::isfinite(start->yaw_rad) && std::isfinite(start->yaw_rate)))
     return Status::InvalidInput("trajectory: start state is not finite");
+
+  return Status::Ok();
+}
+
+// The quintic of one segment between boundaries b0 and b1 (position and yaw),
+// lengthened from *T until it keeps the speed ms, the acceleration and the yaw
+// rate limits (times the margin; a faster start raises its own limits).
+void FitSegment(const Boundary& b0, const Boundary& b1, double ms, const TrajectoryOptions& options, double* T,
+                Eigen::Matrix<double, 3, 6>* c, Eigen::Matrix<double, 6, 1>* yc) {
+  const double amax = options.max_acc_mps2;
+  // A start faster than the limit cannot be helped: the limit for this
+  // segment is then the start speed (and acceleration).
+  const double vlim = std::max(ms, b0.v.norm()) * options.limit_margin;
+  const double alim = std::max(amax, b0.a.norm()) * options.limit_margin;
+  const double wlim = std::max(options.max_yaw_rate, std::abs(b0.yaw_rate)) * options.limit_margin;
+  // Lengthening a segment lowers its peak speed and acceleration towards the
+  // boundary values, which are inside the limits. Rest to rest, peak speed
+  // scales as 1 / T and acceleration as 1 / T^2, so the first step is exact;
+  // with boundary velocities the step grows each round.
+  for (int iter = 0;; ++iter) {
+    for (int ax = 0; ax < 3; ++ax) {
+      double cc[6];
+      QuinticCoefficients(b0.p[ax], b0.v[ax], b0.a[ax], b1.p[ax], b1.v[ax], b1.a[ax], (*T), cc);
+      for (int k = 0; k < 6; ++k) (*c)(ax, k) = cc[k];
+    }
+    QuinticCoefficients(b0.yaw, b0.yaw_rate, 0.0, b1.yaw, b1.yaw_rate, 0.0, (*T), yc->data());
+    double vm = 0.0, am = 0.0;
+    MaxSpeedAcc(*c, (*T), &vm, &am);
+    const double wm = MaxYawRate(*yc, (*T));
+    const double scale = std::max({vm / vlim, std::sqrt(am / alim), wm / wlim});
+    if (scale <= 1.0 || iter == 60) {
+      break;
+    }
+    (*T) *= std::min(2.0, 1.0 + (scale - 1.0) * (1.0 + 0.25 * iter) + 1e-3);
+  }
+}
+
+}  // namespace
+
+Result<QuinticTrajectory> QuinticTrajectory::Build(const std::vector<Eigen::Vector3d>& points,
+                                                   const std::vector<double>& yaws_rad,
+                                                   const std::vector<double>& segment_max_speed_mps,
+                                                   const TrajectoryOptions& options,
+                                                   const std::optional<TrajectoryStart>& start) {
+  ASV_RETURN_IF_ERROR(options.Validate());
+  ASV_RETURN_IF_ERROR(CheckBuildInputs(points, yaws_rad, segment_max_speed_mps, start));
 
   // Knots: (start,) waypoints; yaws unwrapped the shortest way; per-segment ms.
   std::vector<Eigen::Vector3d> P;
@@ -210,34 +256,10 @@ Result<QuinticTrajectory> QuinticTrajectory::Build(const std::vector<Eigen::Vect
   for (size_t i = 0; i < nseg; ++i) {
     const Boundary& b0 = B[i];
     const Boundary& b1 = B[i + 1];
-    // A start faster than the limit cannot be helped: the limit for this
-    // segment is then the start speed (and acceleration).
-    const double vlim = std::max(MS[i], b0.v.norm()) * options.limit_margin;
-    const double alim = std::max(amax, b0.a.norm()) * options.limit_margin;
-    const double wlim = std::max(options.max_yaw_rate, std::abs(b0.yaw_rate)) * options.limit_margin;
     double Ti = T[i];
     Eigen::Matrix<double, 3, 6> c;
     Eigen::Matrix<double, 6, 1> yc;
-    // Lengthening a segment lowers its peak speed and acceleration towards the
-    // boundary values, which are inside the limits. Rest to rest, peak speed
-    // scales as 1 / T and acceleration as 1 / T^2, so the first step is exact;
-    // with boundary velocities the step grows each round.
-    for (int iter = 0;; ++iter) {
-      for (int ax = 0; ax < 3; ++ax) {
-        double cc[6];
-        QuinticCoefficients(b0.p[ax], b0.v[ax], b0.a[ax], b1.p[ax], b1.v[ax], b1.a[ax], Ti, cc);
-        for (int k = 0; k < 6; ++k) c(ax, k) = cc[k];
-      }
-      QuinticCoefficients(b0.yaw, b0.yaw_rate, 0.0, b1.yaw, b1.yaw_rate, 0.0, Ti, yc.data());
-      double vm = 0.0, am = 0.0;
-      MaxSpeedAcc(c, Ti, &vm, &am);
-      const double wm = MaxYawRate(yc, Ti);
-      const double scale = std::max({vm / vlim, std::sqrt(am / alim), wm / wlim});
-      if (scale <= 1.0 || iter == 60) {
-        break;
-      }
-      Ti *= std::min(2.0, 1.0 + (scale - 1.0) * (1.0 + 0.25 * iter) + 1e-3);
-    }
+    FitSegment(b0, b1, MS[i], options, &Ti, &c, &yc);
     traj.seg_c_[i] = c;
     traj.seg_yaw_c_[i] = yc;
     traj.seg_t0_[i] = t0;
