@@ -1,9 +1,7 @@
 // Sub-pixel refinement of circular matches by Lucas-Kanade on image intensity
-// (issue 3, "sub-pixel refinement"; libviso2 [6] refines its matches by
-// parabola fitting on the SAD of its sparse descriptors, which locks towards
-// integer pixels: on rendered sequences its 0.3 px residuals made the yaw /
-// lateral-translation ambiguity of a 50 deg camera cost 0.02-0.1 deg per
-// keyframe link). Each leg of a QuadMatch is refined from the keyframe's
+// (libviso2 [6] refines its matches by parabola fitting on the SAD of its
+// sparse descriptors, which locks towards integer pixels; bench/RESULTS.md,
+// "vision: figures moved from headers", has what that cost). Each leg of a QuadMatch is refined from the keyframe's
 // left feature position: keyframe left -> keyframe right (the disparity of the
 // point), keyframe left -> current left, current left -> current right.
 //

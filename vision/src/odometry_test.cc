@@ -57,7 +57,7 @@ TEST(StereoOdometry, WindowRefinementRunsOnKeyframesAndKeepsTheChainOnPath) {
     if (k == 0) continue;
     ASSERT_EQ(s->mode, OdometryMode::kTracked) << k << " " << s->egomotion.message;
     ASSERT_TRUE(s->new_keyframe);
-    if (s->window.ran) ++ran;
+    if (s->window.ran()) ++ran;
     T_C_C0 = s->egomotion.T_C_Cref * T_C_C0;
     EXPECT_NEAR(T_C_C0.translation().x(), -kStepM * k, 0.005 * k) << k;
     EXPECT_NEAR(T_C_C0.translation().y(), 0.0, 0.005 * k) << k;

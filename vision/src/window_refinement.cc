@@ -73,6 +73,17 @@ double Rms(ceres::Problem& problem, std::vector<double>* scratch) {
 
 }  // namespace
 
+const char* ToString(WindowRefinementStatus s) {
+  switch (s) {
+    case WindowRefinementStatus::kTooFewKeyframes: return "too_few_keyframes";
+    case WindowRefinementStatus::kNoSharedPoint: return "no_shared_point";
+    case WindowRefinementStatus::kConverged: return "converged";
+    case WindowRefinementStatus::kNoConvergence: return "no_convergence";
+    case WindowRefinementStatus::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
 Status WindowRefinementOptions::Validate() const {
   if (!(huber_px > 0)) return Status::InvalidInput("window refinement: huber_px must be > 0");
   if (max_iterations < 1) return Status::InvalidInput("window refinement: max_iterations must be >= 1");
@@ -117,6 +128,7 @@ WindowRefinementSummary RefineWindow(const StereoRig& rig, const WindowRefinemen
   for (bool u : used) summary.num_points += u ? 1 : 0;
   if (summary.num_points == 0 || !ceres_problem.HasParameterBlock(poses[0].data())) {
     // No shared point, or none seen from the fixed keyframe: the gauge is free.
+    summary.status = WindowRefinementStatus::kNoSharedPoint;
     return summary;
   }
   ceres_problem.SetParameterBlockConstant(poses[0].data());
@@ -134,7 +146,9 @@ WindowRefinementSummary RefineWindow(const StereoRig& rig, const WindowRefinemen
   ceres::Solve(so, &ceres_problem, &cs);
   summary.iterations = static_cast<int>(cs.iterations.size()) - 1;
   summary.final_rms_px = Rms(ceres_problem, &scratch);
-  summary.ran = true;
+  summary.status = cs.termination_type == ceres::CONVERGENCE      ? WindowRefinementStatus::kConverged
+                   : cs.termination_type == ceres::NO_CONVERGENCE ? WindowRefinementStatus::kNoConvergence
+                                                                  : WindowRefinementStatus::kFailed;
   for (int k = 1; k < num_kf; ++k) problem->T_Ck_W[k] = FromBlock(poses[k]);
   return summary;
 }

@@ -94,7 +94,7 @@ TEST(WindowRefinement, ReducesThePoseErrorOfAPerturbedWindow) {
     before_deg = std::max(before_deg, RotationErrorDeg(s.problem.T_Ck_W[k], s.T_Ck_W_true[k]));
   }
   const WindowRefinementSummary sum = RefineWindow(Rig(), WindowRefinementOptions{}, &s.problem);
-  ASSERT_TRUE(sum.ran);
+  ASSERT_TRUE(sum.ran()) << ToString(sum.status);
   EXPECT_GT(sum.num_points, 200);  // of 300: some leave the view after one keyframe
   EXPECT_LT(sum.final_rms_px, sum.initial_rms_px);
   // The fixed keyframe is untouched.
@@ -122,7 +122,13 @@ TEST(WindowRefinement, ASingleKeyframeOrNoSharedPointDoesNotRun) {
   for (const auto& o : s.problem.observations) {
     if (o.keyframe == 0) one.observations.push_back(o);
   }
-  EXPECT_FALSE(RefineWindow(Rig(), WindowRefinementOptions{}, &one).ran);
+  EXPECT_EQ(RefineWindow(Rig(), WindowRefinementOptions{}, &one).status, WindowRefinementStatus::kTooFewKeyframes);
+  // Two keyframes, but every observation from the first: no point relates them.
+  WindowProblem two = one;
+  two.T_Ck_W.push_back(s.T_Ck_W_true[1]);
+  const Transform kf1_before = two.T_Ck_W[1];
+  EXPECT_EQ(RefineWindow(Rig(), WindowRefinementOptions{}, &two).status, WindowRefinementStatus::kNoSharedPoint);
+  EXPECT_EQ(two.T_Ck_W[1].matrix(), kf1_before.matrix());  // untouched
   WindowRefinementOptions o;
   o.max_iterations = 0;
   EXPECT_FALSE(o.Validate().ok());

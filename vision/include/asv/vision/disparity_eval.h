@@ -48,8 +48,8 @@ struct SparseDisparity {
 Result<DisparityErrorStats> EvaluateSparseDisparity(const std::vector<SparseDisparity>& matches,
                                                     const DisparityTruth& truth);
 
-// The detector and matcher settings of the sparse accuracy evaluation (issue 3,
-// acceptance 1; `asv eval stereo`): denser features than the VO defaults and
+// The detector and matcher settings of the sparse accuracy evaluation
+// (`asv eval stereo`): denser features than the VO defaults and
 // strict distinctiveness, since the evaluation scores every reported match.
 // The disparity range is left to the caller.
 FeatureOptions SparseEvalFeatureOptions();

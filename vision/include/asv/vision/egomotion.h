@@ -1,6 +1,6 @@
 // Stereo egomotion: the camera motion between a reference stereo frame (points
 // triangulated there) and the current rectified stereo frame (observations in
-// both images). Issue 3, "Egomotion": seeded RANSAC on minimal 3-point sets
+// both images): seeded RANSAC on minimal 3-point sets
 // (P3P in the left image, scored in both images), then refinement of the motion
 // over the inliers with Ceres and a robust (Huber) loss minimising the
 // reprojection error in the left and the right image at the current frame; the

@@ -1,20 +1,23 @@
-// Stereo visual odometry front-to-back: per frame, features of the rectified
-// pair (extracted once), circular matching against the current keyframe,
-// egomotion (egomotion.h), and relocalisation by whole-image descriptor
-// matching against the keyframe when circular tracking fails (issue 3,
-// "Egomotion" and "Relocalisation"; the paper's libviso2 [6] stage, sec. 1.3).
+// Stereo visual odometry, keyframe-based (the paper's libviso2 [6] stage,
+// sec. 1.3). Per frame: features of the rectified pair (extracted once),
+// circular matching against the current keyframe, egomotion (egomotion.h), and,
+// when circular tracking fails, relocalisation by whole-image descriptor
+// matching against the keyframe.
 //
 // Keyframes: the reference of the motion estimate is the last keyframe, not the
-// previous frame, so a hovering vehicle accumulates no drift; the current frame
+// previous frame, so a hovering vehicle accumulates no drift. The current frame
 // becomes the new keyframe when its inliers against the keyframe fall below
 // `keyframe_min_inliers`, when it has turned more than
-// `keyframe_max_rotation_deg` from the keyframe, or when the keyframe is older
-// than keyframe_max_frames. Only the motion of the frames that become
-// keyframes is chained, so the drift is the sum of those links' errors.
-// The world pose of a keyframe is kept by the caller (VoPoseSource), which fuses
-// the motion in a Kalman filter; this class is only relative geometry.
+// `keyframe_max_rotation_deg` from the keyframe, when it was relocalised, or
+// when the keyframe is older than `keyframe_max_frames`. Only the motions of
+// the frames that become keyframes are chained, so the drift is the sum of
+// those links' errors. The world pose of a keyframe is kept by the caller
+// (VoPoseSource, which fuses the motion in a filter); this class is only
+// relative geometry.
 //
 // Frames: C is the rectified left camera (x right, y down, z forward).
+// Deterministic: the only random component is the egomotion's RANSAC, seeded
+// by `egomotion.seed`.
 #pragma once
 
 #include <memory>
@@ -37,8 +40,7 @@ namespace asv::vision {
 
 struct OdometryOptions {
   // FAST 12 with a fallback to 6 in buckets without a strong corner (see
-  // FeatureOptions): the plant's low-contrast ground gives about 50 features
-  // at 12 alone and VO fails on 87 % of a 60 s plant-HH flight.
+  // FeatureOptions), for low-contrast surfaces.
   FeatureOptions features = [] {
     FeatureOptions f;
     f.fallback_fast_threshold = 6;
@@ -52,26 +54,12 @@ struct OdometryOptions {
   // disparity a point may have to be used (pixels; smaller is too far to help).
   double disparity_sigma_px = 0.5;
   double min_disparity_px = 1.0;
-  // Keyframe policy (see the file comment). 80 inliers: plant-HH's far,
-  // low-contrast ground gives 76-82 inliers per frame (median), so the former
-  // 120 made 670 of its 900 frames keyframes, a link per frame; with 80 the
-  // 60 s flight's rotation drift fell from 0.0105 to 0.0079 deg/m.
+  // Keyframe policy (see the file comment). keyframe_max_rotation_deg bounds
+  // the turn (degrees) a link may span: the rotation error of a link grows
+  // faster than its rotation, because a window tracked across a large turn
+  // sees the texture foreshortened.
   int keyframe_min_inliers = 80;
   int keyframe_max_frames = 1000000;
-  // A tracked frame that has turned more than this (degrees) from the keyframe
-  // becomes the keyframe. The rotation error of a link grows faster than the
-  // link's rotation: on the rendered indoor-test1 flight (with depth and truth)
-  // the yaw error of the estimate against the keyframe was 0.018-0.020 deg rms
-  // up to 8 deg of turn, 0.034 deg at 12-16 deg, 0.060 at 20-25 and 0.12-0.13
-  // beyond 25 deg, and it comes from the current frame's observations (true
-  // keyframe points with the measured observations keep it; measured points
-  // with the true observations give 0.012-0.026 deg): a window tracked from
-  // the keyframe across a large turn sees the brick texture foreshortened, and
-  // its translation-only alignment is off by a spatially smooth, hence
-  // correlated, fraction of a pixel. The flight turns on the spot at about
-  // 1.3 deg per frame facing single walls, so its 54 links were mostly over
-  // 20 deg; 7 deg gives 160 links of 0.02 deg each, and the end rotation drift
-  // fell from 0.67 to 0.14-0.15 deg (5 deg: 0.18, 10 deg: 0.20 deg).
   double keyframe_max_rotation_deg = 7.0;
   // Relocalisation needs at least this many inliers (more than tracking: the
   // whole-image matching admits more outliers).
@@ -79,54 +67,40 @@ struct OdometryOptions {
   bool enable_relocalisation = true;
   // Motion prediction for the circular matching: the keyframe's stereo points
   // projected with the constant-velocity extrapolation of the last frame-to-
-  // frame motion; the temporal legs then search predicted_radius_px around
-  // the prediction (FlowPrediction). When the predicted search fails (fewer
-  // than keyframe_min_inliers inliers), the wide window of `circular` is tried.
+  // frame motion; the temporal legs then search predicted_radius_px (pixels)
+  // around the prediction (FlowPrediction). When the predicted search gives no
+  // usable estimate, the wide window of `circular` is tried.
   bool predict_flow = true;
   int predicted_radius_px = 24;
-  // After lost frames the prediction is extrapolated over the gap and its
-  // window grows by this per lost frame (pixels): 84 px after a 1 s gap at
-  // 15 Hz, still below the 100 px period of the brick texture.
+  // After lost frames the prediction is extrapolated over the gap (at most 30
+  // frames) and its window grows by this per lost frame (pixels); it should
+  // stay below the period of a repeated texture.
   int predicted_radius_growth_px = 4;
   // When the frame-to-frame velocity is known, a motion estimate (tracked or
-  // relocalised) further than n times these from the constant-velocity
-  // prediction over the n frames since the last usable one is rejected: a
-  // repeated texture (the brick walls) can give a consistent wrong solution,
-  // and followed by the prediction it would lock in. The vehicles fly at most
-  // 0.5 m/s and 30 deg/s: at 15 Hz a velocity change of that size moves the
-  // camera 0.033 m and 2 deg per frame from the prediction.
+  // relocalised) further than n times these (metres, degrees) plus three of
+  // its own standard deviations from the constant-velocity prediction over
+  // the n frames since the last usable one is rejected: a repeated texture can
+  // give a consistent wrong solution, and followed by the prediction it would
+  // lock in. Sized for a vehicle at up to 0.5 m/s and 30 deg/s at 15 Hz
+  // (0.033 m and 2 deg per frame of velocity change).
   double gate_m_per_frame = 0.05;
   double gate_deg_per_frame = 3.0;
   // Lucas-Kanade refinement of the circular matches on image intensity
-  // (src/lk_refinement.h) before the egomotion; window and tolerances there.
+  // (src/lk_refinement.h) before the egomotion.
   bool refine_lk = true;
   // A new keyframe's stereo points: from the inlier tracks of the frame (no
-  // extra stereo pass, 10-15 ms less on a keyframe frame) or, when false, from
-  // a whole-image stereo matching of the frame (a point for every matched
-  // feature for the flow prediction and relocalisation). With the former
-  // policy (keyframes only on 120 inliers, links over 20 deg) the tracks'
-  // points gave 1.84 deg of end rotation drift on indoor-test1 against
-  // 0.67-1.22 deg; with the rotation rule above both give the same drift
-  // (indoor-test1 0.137 vs 0.133 deg, plant-HH 1.30 vs 1.42 deg), and a
-  // keyframe on 18 % of indoor frames makes the whole-image pass the p95 frame
-  // (CPU p95 16.5 ms instead of 8 ms on `asv bench vo`).
+  // extra stereo pass) or, when false, from a whole-image stereo matching of
+  // the frame (a point for every matched feature). Relocalisation completes a
+  // tracks-only keyframe with a whole-image pass, once per keyframe.
   bool keyframe_points_from_tracks = true;
   // Sliding-window refinement (window_refinement.h) when a tracked frame
   // becomes a keyframe: the last `window_keyframes` keyframes (the oldest
   // fixed) and the inlier tracks linking consecutive ones. The new keyframe's
   // refined pose replaces its motion estimate (relative to the previous
   // keyframe as it was passed on); a correction larger than
-  // window_max_correction_m / _deg, or one that does not lower the RMS, is
-  // discarded. Off by default: on the rendered 60 s flights (5 keyframes,
-  // 10 iterations) it lowers the rotation drift (indoor-test1 0.0375 ->
-  // 0.0289 deg/m, plant-HH 0.0105 -> 0.0086 deg/m) but not the translation
-  // drift (0.13 -> 0.16 %, 0.86 -> 0.88 %), and its 11.5 ms median per keyframe
-  // lifts `asv bench vo` p95 to 24 ms (target 15); with 4 iterations or 3
-  // keyframes it fits the budget (p95 13.6-15.1 ms) but plant-HH drifts
-  // 1.0-1.6 %. Those figures predate the rotation keyframe rule; with it (a
-  // keyframe every few frames) the window raises the drift instead
-  // (indoor-test1 18.7 deg at the end, plant-HH 4.9 deg), cause not found.
-  // See bench/RESULTS.md (VO section).
+  // window_max_correction_m (metres) / _deg (degrees), or one that does not
+  // lower the RMS, is discarded. Off by default (bench/RESULTS.md, VO).
+  // Cost: one Ceres problem over the window per keyframe.
   bool window_refinement = false;
   int window_keyframes = 5;
   WindowRefinementOptions window;
@@ -159,6 +133,7 @@ struct OdometryTimings {
   double total_ms = 0.0;
 };
 
+// The result of one frame: its status (mode) and what was measured.
 struct OdometryStep {
   OdometryMode mode = OdometryMode::kLost;
   // Keyframe this frame was measured against, and the motion estimate:
@@ -189,7 +164,11 @@ class StereoOdometry {
   StereoOdometry& operator=(StereoOdometry&&) noexcept;
 
   // One rectified pair (CV_8UC1, rig size). InvalidInput on a wrong image; a
-  // frame without texture is not an error: it returns mode kLost.
+  // frame without texture is not an error: it returns mode kLost. Cost: one
+  // feature extraction, one or two circular matchings and egomotions; a
+  // relocalisation or a keyframe without track points adds a whole-image
+  // stereo matching, a keyframe with window_refinement one Ceres problem.
+  // The images are not kept beyond the call (a keyframe keeps copies).
   Result<OdometryStep> Process(const cv::Mat& left, const cv::Mat& right);
 
   const StereoRig& rig() const { return rig_; }
@@ -202,12 +181,29 @@ class StereoOdometry {
   void DropKeyframe();
 
  private:
+  struct Keyframe;
+  struct Window;
+  struct Frame;  // the working state of one Process call (odometry.cc)
+  // The steps of Process, each documented at its definition.
+  void ComputeStereoPoints(Frame& f) const;
+  void MakeKeyframe(Frame& f);
+  bool StartKeyframe(Frame& f);
+  void PredictFromVelocity(Frame& f) const;
+  void Gate(const Frame& f, EgomotionSummary* e) const;
+  void MatchAndEstimate(Frame& f, const FlowPrediction* pred) const;
+  void Track(Frame& f) const;
+  void AcceptTracked(Frame& f) const;
+  void CompleteKeyframePoints();
+  void Relocalise(Frame& f);
+  void UpdateMotionModel(const Frame& f);
+  bool KeyframeDue(const Frame& f) const;
+  void PointsFromTracks(Frame& f) const;
+  void SwitchKeyframe(Frame& f);
+  void ReinitialiseIfLost(Frame& f);
   // Appends the new keyframe (this tracked frame) to the window, refines the
   // window and applies the correction to step->egomotion.T_C_Cref.
   void RefineOverWindow(const std::vector<QuadMatch>& quads, const std::vector<int>& corr_quad,
                         OdometryStep* step);
-  struct Keyframe;
-  struct Window;
   StereoRig rig_;
   OdometryOptions options_;
   std::unique_ptr<Keyframe> keyframe_;

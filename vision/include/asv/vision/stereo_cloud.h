@@ -1,5 +1,5 @@
 // A mapping cloud from block matching on the rectified pair at reduced
-// resolution (issue 7, acceptance 1: the closed loop's obstacle map). The VO's
+// resolution (the closed loop's obstacle map). The VO's
 // inlier points (100-300 per frame, paper sec. 1.3) are too sparse to hold an
 // obstacle's faces before the vehicle is close to them; this cloud samples the
 // whole disparity image on a grid, so every textured surface in view gets
@@ -12,8 +12,9 @@
 // threshold, uniqueness ratio and speckle filter) gives a disparity per pixel,
 // and every `grid_step_px`-th pixel with a valid disparity is triangulated with
 // the full-resolution pinhole model (triangulation.h) after scaling the pixel
-// and the disparity back. Cost at 752 x 480, downsample 2, 64 disparities:
-// about 3 ms on this machine (bench/RESULTS.md, closed-loop section).
+// and the disparity back. Cost: O(pixels / downsample^2 * num_disparities)
+// for the matching, O(pixels / (downsample * grid_step_px)^2) for the points
+// (timings in bench/RESULTS.md, closed-loop section).
 //
 // Frames: points in the rectified left camera C (x right, y down, z forward),
 // metres. Not thread-safe: one builder per thread (it keeps its matcher and
@@ -46,12 +47,8 @@ struct StereoCloudOptions {
   // Sampling of the disparity image (reduced pixels): one point per cell.
   int grid_step_px = 3;
   // Points outside [min_range_m, max_range_m] of depth are dropped: far points
-  // carry more depth error (z^2 / (f b) per pixel) than a 0.10 m cube. At 3 m a
-  // 0.25 px disparity error is 5 cm (half a cube), at 4 m 9 cm. With 4 m the
-  // closed loop mapped phantom obstacles in front of indoor walls that blocked
-  // the Inspect target pose (indoor-test1 seed 5: a 3-inlier cube 0.30 m from
-  // it; indoor-test2 seed 4: a row of 5 to 18 inliers 0.36 m from it); with
-  // 3 m both missions succeed.
+  // carry more depth error (z^2 / (f b) per pixel of disparity) than a 0.10 m
+  // cube: at 3 m a 0.25 px disparity error is 5 cm (half a cube), at 4 m 9 cm.
   double min_range_m = 0.3;
   double max_range_m = 3.0;
 

@@ -1,11 +1,10 @@
-// Sliding-window refinement (issue 3, "Egomotion": "a sliding-window
-// refinement over the last keyframes where it lowers drift"): a small bundle
+// Sliding-window refinement over the last keyframes: a small bundle
 // adjustment with Ceres over the poses of the last keyframes and the points
 // they share, minimising the reprojection error of every observation in the
 // left and the right rectified image with a robust (Huber) loss. The first
 // keyframe of the window is held fixed (it fixes the gauge; its pose has
 // already been passed on). The paper's VO (libviso2 [6], sec. 1.3) is
-// frame-to-frame only; this is the refinement the issue adds on top of it.
+// frame-to-frame only; this refinement is an addition on top of it.
 //
 // Frames: W is the left camera of the window's first keyframe; C_k the left
 // camera of keyframe k; the right camera sits at +baseline along x of C_k.
@@ -50,8 +49,25 @@ struct WindowProblem {
   std::vector<WindowObservation> observations;
 };
 
+enum class WindowRefinementStatus {
+  kTooFewKeyframes,  // fewer than 2 poses: nothing was refined
+  kNoSharedPoint,    // no point seen in enough keyframes, or none from the
+                     // fixed first keyframe (the gauge would be free): nothing refined
+  kConverged,        // the solver met its tolerances; the problem was updated
+  kNoConvergence,    // the solver hit max_iterations; the problem was updated
+  kFailed,           // the solver reported a failure; the problem was updated
+                     // with its last iterate
+};
+const char* ToString(WindowRefinementStatus s);
+
+// Ceres-Summary-like account of one refinement.
 struct WindowRefinementSummary {
-  bool ran = false;          // false: too little to refine (fewer than 2 poses / no shared point)
+  WindowRefinementStatus status = WindowRefinementStatus::kTooFewKeyframes;
+  // The solver ran (and the problem's poses and points were written back).
+  bool ran() const {
+    return status == WindowRefinementStatus::kConverged || status == WindowRefinementStatus::kNoConvergence ||
+           status == WindowRefinementStatus::kFailed;
+  }
   int num_points = 0;        // points used (seen in >= min_observations keyframes)
   int num_residuals = 0;     // 2-vectors (left and right images count separately)
   int iterations = 0;
