@@ -103,6 +103,25 @@ TEST(StereoOdometry, TracksLateralMotionAndReinitialisesOnAnUnrelatedScene) {
   EXPECT_NEAR(s->egomotion.T_C_Cref.translation().x(), -kStepM, 0.005);
 }
 
+// DropKeyframe is the caller's restart, not a failure of the frame: the next
+// textured frame is kInitialised (as the first one), not kReinitialised.
+TEST(StereoOdometry, AfterDropKeyframeTheNextFrameIsInitialisedNotReinitialised) {
+  const cv::Mat scene = testing::RandomTexture(480, 240, 44);
+  StereoOdometry vo(MakeRig(), OdometryOptions{});
+  for (int k = 0; k < 3; ++k) {
+    const auto [l, r] = Frame(scene, k);
+    ASSERT_TRUE(vo.Process(l, r).ok());
+  }
+  vo.DropKeyframe();
+  EXPECT_FALSE(vo.has_keyframe());
+  const auto [l, r] = Frame(scene, 3);
+  auto s = vo.Process(l, r);
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->mode, OdometryMode::kInitialised) << ToString(s->mode);
+  EXPECT_TRUE(s->new_keyframe);
+  EXPECT_EQ(s->new_keyframe_id, 1);
+}
+
 TEST(StereoOdometry, BlankFramesAreLostAndKeepTheKeyframe) {
   const cv::Mat scene = testing::RandomTexture(480, 240, 43);
   StereoOdometry vo(MakeRig(), OdometryOptions{});
