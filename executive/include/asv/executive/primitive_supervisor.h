@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 
 #include "asv/core/status.h"
+#include "asv/core/vehicle_body.h"
 #include "asv/core/vehicle_interface.h"
 #include "asv/executive/control_manager.h"
 #include "asv/planning/quintic_trajectory.h"
@@ -71,7 +72,7 @@ struct PrimitiveSupervisorOptions {
   double control_rate_hz = 100.0;
   planning::TrajectoryOptions trajectory;  // max_speed is overridden per mode
   double ground_z_m = 0.0;            // height of the ground for take-off / land
-  Eigen::Vector3d body_size_m = Eigen::Vector3d(0.50, 0.50, 0.20);
+  Eigen::Vector3d body_size_m = VehicleBodySize();
   double contact_settle_s = 1.0;      // kDock: force within band this long
   double contact_lost_s = 0.2;        // kSlide: fail after this long without contact
   double dock_overshoot_m = 0.03;     // kDock: reference this far beyond the surface

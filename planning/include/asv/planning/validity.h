@@ -32,9 +32,9 @@ struct ValidityOptions {
   // Vehicle 0.50 x 0.50 x 0.20 m (ARCHITECTURE.md): a ducted fan, i.e. a disc
   // 0.50 m across and 0.20 m tall inside that box. We use the disc's bounding
   // sphere, radius sqrt(0.25^2 + 0.10^2) = 0.269 m: independent of yaw, one
-  // distance-field lookup per state. (The box's own bounding sphere, 0.367 m, would
+  // distance-field lookup per state. (The box's own bounding sphere, kVehicleRadiusM, would
   // not fit the paper's indoor start and target poses 0.50 m from the walls once
-  // a mode distance is added.) Set 0.367 for a square airframe.
+  // a mode distance is added.) Set kVehicleRadiusM (core/vehicle_body.h) for a square airframe.
   double vehicle_radius_m = 0.269;
   // Minimum distance between the vehicle's bounding sphere and obstacles, per mode.
   double min_distance_free_flight_m = 0.10;
