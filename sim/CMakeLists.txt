@@ -1,1 +1,1 @@
-asv_module(sim DEPS asv_render)
+asv_module(sim DEPS asv_core)

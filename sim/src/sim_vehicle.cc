@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "asv/core/imu.h"
 #include "asv/core/pose.h"
 
 namespace asv::sim {
 namespace {
-
-constexpr double kGravity = 9.81;
 
 bool IsContactMode(ControlMode m) {
   return m == ControlMode::kDocked || m == ControlMode::kSlide || m == ControlMode::kUndock;
@@ -223,7 +222,7 @@ void SimVehicle::Step() {
   // Controller and actuator: saturate (tilt and thrust limits), then the
   // first-order attitude response.
   Eigen::Vector3d a_cmd = ControlAcceleration(dt);
-  const double h_max = kGravity * std::tan(vp.max_tilt_rad);
+  const double h_max = kGravityMps2 * std::tan(vp.max_tilt_rad);
   const double h = a_cmd.head<2>().norm();
   if (h > h_max) a_cmd.head<2>() *= h_max / h;
   a_cmd.z() = std::clamp(a_cmd.z(), -vp.max_acc_down_mps2, vp.max_acc_up_mps2);
@@ -278,7 +277,7 @@ void SimVehicle::Step() {
   const Eigen::Vector3d p_new = p + truth_.v_W * dt;
   yaw_ = WrapAngle(yaw_ + yaw_rate_ * dt);
   // Attitude: thrust axis along (a_act + g z), then the yaw.
-  const Eigen::Vector3d thrust = a_act_W_ + Eigen::Vector3d(0, 0, kGravity);
+  const Eigen::Vector3d thrust = a_act_W_ + Eigen::Vector3d(0, 0, kGravityMps2);
   const Eigen::Quaterniond q_tilt = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), thrust);
   const Eigen::Quaterniond q = q_tilt * Eigen::Quaterniond(Eigen::AngleAxisd(yaw_, Eigen::Vector3d::UnitZ()));
   truth_.T_W_B = MakeTransform(q, p_new);

@@ -1,4 +1,4 @@
-// The simulated ducted-fan vehicle (issue 6, sim module): translational
+// The simulated ducted-fan vehicle (sim module): translational
 // dynamics of a 0.50 x 0.50 x 0.20 m body with thrust / tilt limits, drag, a
 // first-order attitude (acceleration) response and yaw response, optional
 // seeded wind gusts and sensor noise; the low-level controller of each
@@ -23,13 +23,14 @@
 #include "asv/core/random.h"
 #include "asv/core/scenario.h"
 #include "asv/core/status.h"
+#include "asv/core/vehicle_body.h"
 #include "asv/core/vehicle_interface.h"
 
 namespace asv::sim {
 
 struct VehicleParams {
   double mass_kg = 2.5;
-  Eigen::Vector3d size_m = Eigen::Vector3d(0.50, 0.50, 0.20);  // body box, x y z
+  Eigen::Vector3d size_m = VehicleBodySize();  // body box, x y z (core/vehicle_body.h)
   double max_tilt_rad = 0.35;     // horizontal acceleration limit g * tan(tilt) = 3.6 m/s^2
   double max_acc_up_mps2 = 4.0;   // vertical thrust margin above hover
   double max_acc_down_mps2 = 4.0;
