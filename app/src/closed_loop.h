@@ -1,5 +1,6 @@
-// The closed-loop runner behind `asv run` (issue 7): wires the simulated
-// vehicle (sim), rendering and vision or the oracle perception, the voxel map
+// The closed-loop runner behind `asv run`: wires the simulated world (sim:
+// vehicle dynamics, pop-up obstacles, collisions, clearance), rendering
+// and vision or the oracle perception (closed_loop_perception.h), the voxel map
 // (mapping) and the executive (task planner, user module, plan supervisor) on
 // one simulated clock: the executive and the vehicle's references at the
 // control rate (100 Hz), perception and map updates at the camera rate

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "asv/core/statistics.h"
 #include "asv/core/io.h"
@@ -39,6 +40,9 @@ nlohmann::json ReportJson(const RunRecord& r, const datasets::Trajectory& gt, co
   j["n_escape"] = r.stats.n_escape;
   j["collisions"] = r.collisions;
   j["min_clearance_m"] = Num(r.min_clearance_m);
+  j["min_free_flight_clearance_m"] = Num(r.min_free_flight_clearance_m);
+  j["min_centre_clearance_m"] = Num(r.min_centre_clearance_m);
+  j["clearance_violations"] = r.clearance_violations;
   j["goal_error_m"] = r.goal_error_m ? Num(*r.goal_error_m) : nlohmann::json(nullptr);
   j["goal_yaw_error_deg"] = r.goal_yaw_error_deg ? Num(*r.goal_yaw_error_deg) : nlohmann::json(nullptr);
   if (r.inspection) {
@@ -102,6 +106,18 @@ Status WriteRunOutputs(const std::filesystem::path& dir, const Scenario& sc, con
   return DrawTopDown(dir / "topdown.png", sc, rec, grid);
 }
 
+Status WriteCapturedFrames(const std::filesystem::path& dir, const std::vector<CapturedFrame>& frames) {
+  if (frames.empty()) return Status::Ok();
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Status::IoError("cannot create " + dir.string() + ": " + ec.message());
+  for (const CapturedFrame& f : frames) {
+    const auto file = dir / fmt::format("left_{:06d}.png", std::llround(f.t_s * 1000.0));
+    if (!cv::imwrite(file.string(), f.left)) return Status::IoError("cannot write " + file.string());
+  }
+  return Status::Ok();
+}
+
 void PrintSummary(const RunRecord& r, const std::filesystem::path& out_dir) {
   std::printf("\n  %-20s %s\n", "scenario", r.scenario.c_str());
   std::printf("  %-20s %s\n", "status", r.status.c_str());
@@ -112,7 +128,8 @@ void PrintSummary(const RunRecord& r, const std::filesystem::path& out_dir) {
   std::printf("  %-20s %d\n", "Nr", r.stats.nr);
   std::printf("  %-20s %d / %d\n", "brakes / escapes", r.stats.n_brake, r.stats.n_escape);
   std::printf("  %-20s %d\n", "collisions", r.collisions);
-  std::printf("  %-20s %.3f\n", "min clearance (m)", r.min_clearance_m);
+  std::printf("  %-20s %.3f (hull), %d violation(s)\n", "min clearance (m)", r.min_clearance_m,
+              r.clearance_violations);
   if (r.goal_error_m) std::printf("  %-20s %.3f m, %.1f deg\n", "goal error", *r.goal_error_m, *r.goal_yaw_error_deg);
   std::printf("  %-20s %.2f s (x%.1f real time)\n", "wall clock", r.wall_s, r.te_s / std::max(1e-9, r.wall_s));
   std::printf("  %-20s %s\n", "report", (out_dir / "report.json").string().c_str());

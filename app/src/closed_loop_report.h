@@ -17,6 +17,7 @@
 #include "asv/core/status.h"
 #include "asv/executive/events.h"
 #include "asv/executive/plan_supervisor.h"
+#include "closed_loop.h"
 
 namespace asv::datasets {
 struct Trajectory;
@@ -33,7 +34,13 @@ struct RunRecord {
   bool success = false;
   double te_s = 0.0, wall_s = 0.0, lp_m = 0.0;
   int collisions = 0;
+  // Clearance (sim/world.h): hull to the nearest surface over the run, over
+  // the ticks with a requirement, and the old body-centre figure (centre
+  // distance minus kVehicleRadiusM); violation episodes of the requirement.
   double min_clearance_m = 0.0;
+  double min_free_flight_clearance_m = 0.0;
+  double min_centre_clearance_m = 0.0;
+  int clearance_violations = 0;
   std::optional<double> goal_error_m, goal_yaw_error_deg;
   bool inspection = false, vision = false;
   std::vector<double> vo_ms;
@@ -59,6 +66,9 @@ Status WriteRunOutputs(const std::filesystem::path& dir, const Scenario& sc, con
 // path, reaction points, start and target, in the x-y plane of the bounds.
 Status DrawTopDown(const std::filesystem::path& png, const Scenario& sc, const RunRecord& rec,
                    const mapping::VoxelGrid& grid);
+
+// frames/left_<ms>.png for each captured frame (nothing when there is none).
+Status WriteCapturedFrames(const std::filesystem::path& dir, const std::vector<CapturedFrame>& frames);
 
 void PrintSummary(const RunRecord& rec, const std::filesystem::path& out_dir);
 

@@ -1,6 +1,7 @@
 // `asv run [SCENARIO] [--out DIR] [--seed N] [--commands FILE] [--interactive]
-//          [--perception vision|oracle] [--pose vo|mocap]`: a closed-loop mission
-// (issue 7). Without SCENARIO: indoor-test1 with its Inspect goal (`make demo`).
+//          [--perception vision|oracle] [--pose vo|mocap]`: a closed-loop
+// mission (closed_loop.h).
+// Without SCENARIO: indoor-test1 with its Inspect goal (`make demo`).
 #include <cstdio>
 #include <string>
 #include <vector>

@@ -1,0 +1,91 @@
+// The perception stage of the closed loop (closed_loop.h): at every camera
+// tick, the pose estimate and the map's new content.
+//
+// - Vision (`--perception vision`): the stereo renderer draws the rig's images
+//   at the true body pose; the pose source (VO, or mocap) and the map insertion
+//   of the VO inliers and the block-matching cloud run on a second thread on
+//   the PREVIOUS frame while this thread renders the current one. The estimate
+//   therefore arrives one camera period late, always the same way, so a run is
+//   deterministic; nothing else touches the grid or the pose source until the
+//   worker has returned.
+// - Oracle (`--perception oracle`): the mocap pose of the current frame; the
+//   scenario's true geometry within the visibility horizon is set in the map
+//   in batches of travel (sim/oracle_perception.h).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "asv/core/pose.h"
+#include "asv/core/status.h"
+#include "asv/vision/pose_source.h"
+#include "closed_loop.h"
+
+namespace asv::mapping {
+class VoxelGrid;
+}
+
+namespace asv::app {
+
+// What one camera tick produced.
+struct PerceptionFrame {
+  // The estimate that became available at this tick (vision: of the previous
+  // frame; none at the first), and the true body pose at its frame.
+  std::optional<vision::PoseEstimate> est;
+  Transform T_W_B_true_of_est = Transform::Identity();
+  // The estimate may move the vehicle's frame of reference (EstimatedVehicle):
+  // vision only with a measured pose; the vehicle holds on its last good one.
+  bool steer = false;
+  // The ground-truth trajectory's sample of this tick (vision: the previous frame).
+  std::optional<std::pair<double, Transform>> gt;
+  std::optional<CapturedFrame> captured;  // when asked to capture
+};
+
+// Wall-clock seconds of the stage (report.json stage_wall_s).
+struct PerceptionTimings {
+  double render = 0, wait = 0, worker = 0, worker_cloud = 0, worker_insert = 0, oracle_map = 0;
+};
+
+class PerceptionStage {
+ public:
+  // The renderer (vision, or any run that captures frames), the oracle or the
+  // mapping cloud, and the pose source of the options. `grid` must outlive the stage.
+  static Result<std::unique_ptr<PerceptionStage>> Create(const ClosedLoopOptions& options,
+                                                         const Transform& T_W_B_start, mapping::VoxelGrid* grid);
+  ~PerceptionStage();
+
+  // True when a camera tick falls at t (15 Hz on the simulated clock).
+  bool Due(SimTimeNs t) const { return t >= next_frame_; }
+  // The camera tick at t: images (unless oracle), the pose source's estimate,
+  // the map insertion of measured points. `odometer` is the true distance
+  // flown (the grid's hover guard).
+  Result<PerceptionFrame> Frame(SimTimeNs t, const Transform& T_W_B_true, double odometer, bool capture);
+  // After Frame: the oracle's map update at the true position (no-op with vision).
+  void UpdateOracleMap(const Eigen::Vector3d& p_true);
+  // Ends the tick: the next camera tick's time.
+  void Advance();
+
+  // A pop-up object became visible: in the rendered images and in the oracle's map.
+  void ShowObject(std::size_t object);
+
+  const PerceptionTimings& timings() const { return timings_; }
+
+ private:
+  PerceptionStage(const ClosedLoopOptions& options, mapping::VoxelGrid* grid);
+  Result<PerceptionFrame> VisionFrame(vision::PoseSourceInput in, double odometer, bool capture);
+  Result<PerceptionFrame> OracleFrame(vision::PoseSourceInput in, bool capture);
+  Result<vision::PoseEstimate> VisionWork(const vision::PoseSourceInput& frame, double odometer);
+
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  const ClosedLoopOptions& options_;
+  mapping::VoxelGrid* grid_;
+  std::int64_t frame_ = 0;
+  SimTimeNs next_frame_ = 0;
+  PerceptionTimings timings_;
+};
+
+}  // namespace asv::app
