@@ -1,0 +1,315 @@
+// The replay pipeline (see replay_pipeline.h).
+#include "replay_pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include <fmt/format.h>
+#include <opencv2/core.hpp>
+
+#include "asv/core/io.h"
+#include "asv/core/log.h"
+#include "asv/core/statistics.h"
+#include "asv/datasets/euroc.h"
+#include "asv/datasets/euroc_imu.h"
+#include "asv/datasets/kitti.h"
+#include "asv/datasets/trajectory_metrics.h"
+#include "asv/vision/rectification.h"
+
+namespace asv::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Converts the dataset reader's calibration into the vision module's.
+Result<vision::CameraCalibration> ToVisionCalibration(const datasets::CameraCalibration& c,
+                                                      const std::string& what) {
+  vision::CameraCalibration v;
+  v.fx = c.camera.fx;
+  v.fy = c.camera.fy;
+  v.cx = c.camera.cx;
+  v.cy = c.camera.cy;
+  v.width = c.camera.width;
+  v.height = c.camera.height;
+  v.T_B_S = c.T_B_S;
+  if (c.distortion_model == "radial-tangential") {
+    if (c.distortion.size() < 4 || c.distortion.size() > 5) {
+      return Status::InvalidInput(fmt::format("{}: radial-tangential needs 4 coefficients, got {}", what,
+                                              c.distortion.size()));
+    }
+    if (c.distortion.size() == 5 && c.distortion[4] != 0.0) {
+      return Status::InvalidInput(fmt::format("{}: k3 distortion is not supported", what));
+    }
+    for (int i = 0; i < 4; ++i) v.distortion[i] = c.distortion[i];
+  } else if (c.distortion_model != "none") {
+    return Status::InvalidInput(fmt::format("{}: distortion model '{}' is not supported", what, c.distortion_model));
+  }
+  const Status s = v.Validate();
+  if (!s.ok()) return Status::InvalidInput(fmt::format("{}: {}", what, s.message()));
+  return v;
+}
+
+std::string FormatPcd(const std::vector<Eigen::Vector3d>& pts) {
+  std::string s = fmt::format(
+      "# .PCD v0.7 - triangulated VO inliers, world frame (metres)\nVERSION 0.7\nFIELDS x y z\n"
+      "SIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH {}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {}\nDATA ascii\n",
+      pts.size(), pts.size());
+  for (const auto& p : pts) s += fmt::format("{:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
+  return s;
+}
+
+ReplaySummary Fail(ReplayStatus status, Status error) {
+  ReplaySummary r;
+  r.status = status;
+  r.error = std::move(error);
+  return r;
+}
+
+vision::VoPoseSourceOptions MakeVoOptions(const ReplayOptions& o) {
+  vision::VoPoseSourceOptions vo;
+  vo.odometry.egomotion.seed = DeriveSeed(o.seed, "vo.egomotion");
+  if (o.window_keyframes == 0) {
+    vo.odometry.window_refinement = false;
+  } else if (o.window_keyframes > 0) {
+    vo.odometry.window_refinement = true;
+    vo.odometry.window_keyframes = o.window_keyframes;
+  }
+  if (o.keyframe_max_rotation_deg >= 0) vo.odometry.keyframe_max_rotation_deg = o.keyframe_max_rotation_deg;
+  if (o.keyframe_min_inliers >= 0) vo.odometry.keyframe_min_inliers = o.keyframe_min_inliers;
+  if (o.keyframe_points_from_tracks >= 0) vo.odometry.keyframe_points_from_tracks = o.keyframe_points_from_tracks == 1;
+  if (o.max_disparity_px >= 0) {
+    vo.odometry.stereo.max_disparity_px = o.max_disparity_px;
+    vo.odometry.circular.max_disparity_px = o.max_disparity_px;
+  }
+  vo.use_imu = o.use_imu;
+  return vo;
+}
+
+// What the frame loop produced.
+struct FrameLoopOutput {
+  datasets::Trajectory est, gt_at_frames;
+  std::vector<Eigen::Vector3d> cloud;
+  std::vector<double> vo_ms, matches, inliers;
+  std::map<std::string, int> status_counts;
+  int skipped = 0, degraded = 0, inertial = 0, imu_samples = 0;
+  std::string frames_csv = "# t_s,mode,degraded,features,circular_matches,reloc_matches,inliers,vo_ms,status\n";
+};
+
+void RunFrames(const datasets::StereoSequence& seq, const vision::Rectifier& rect,
+               const std::vector<ImuSample>& imu, std::size_t n_frames, vision::VoPoseSource* vo,
+               FrameLoopOutput* o) {
+  const bool has_gt = !seq.ground_truth.empty();
+  std::size_t imu_i = 0;
+  for (std::size_t i = 0; i < n_frames; ++i) {
+    const datasets::StereoFrame& f = seq.frames[i];
+    vision::PoseSourceInput in;
+    in.t_ns = f.t_ns;
+    // Samples since the previous frame (before the first frame only the last
+    // one, the reading held from there).
+    while (imu_i < imu.size() && imu[imu_i].t <= f.t_ns) {
+      if (i > 0 || imu_i + 1 == imu.size() || imu[imu_i + 1].t > f.t_ns) in.imu.push_back(imu[imu_i]);
+      ++imu_i;
+    }
+    cv::Mat raw_l, raw_r;
+    Status ls = datasets::LoadGrayImage(f.left, &raw_l);
+    if (ls.ok()) ls = datasets::LoadGrayImage(f.right, &raw_r);
+    if (ls.ok()) ls = rect.Rectify(raw_l, raw_r, &in.left, &in.right);
+    if (!ls.ok()) {
+      // The samples stay for the next frame that is read.
+      spdlog::warn("asv replay: skipping frame {} (t = {} ns): {}", i, f.t_ns, ls.message());
+      ++o->skipped;
+      imu_i -= in.imu.size();
+      continue;
+    }
+    o->imu_samples += static_cast<int>(in.imu.size());
+    auto e = vo->Update(in);
+    if (!e.ok()) {
+      spdlog::warn("asv replay: skipping frame {} (t = {} ns): {}", i, f.t_ns, e.status().message());
+      ++o->skipped;
+      continue;
+    }
+    const double t_s = NsToSeconds(f.t_ns);
+    o->est.Add(t_s, e->T_W_B);
+    if (has_gt) {
+      if (auto g = datasets::InterpolatePose(seq.ground_truth, f.t_ns)) o->gt_at_frames.Add(t_s, *g);
+    }
+    if (e->degraded) ++o->degraded;
+    if (e->inertial_only) ++o->inertial;
+    const char* status = FrameStatusName(*e);
+    ++o->status_counts[status];
+    o->vo_ms.push_back(e->timings.total_ms);
+    o->matches.push_back(e->stats.circular_matches + e->stats.reloc_matches);
+    o->inliers.push_back(e->stats.inliers);
+    o->cloud.insert(o->cloud.end(), e->points_W.begin(), e->points_W.end());
+    o->frames_csv += fmt::format("{:.9f},{},{},{},{},{},{},{:.3f},{}\n", t_s, e->mode, e->degraded ? 1 : 0,
+                                 e->stats.features_left, e->stats.circular_matches, e->stats.reloc_matches,
+                                 e->stats.inliers, e->timings.total_ms, status);
+  }
+}
+
+// Accuracy figures against the ground truth at the estimated frames.
+void AddAccuracy(const datasets::Trajectory& gt, const datasets::Trajectory& est, nlohmann::json* m_out) {
+  nlohmann::json& m = *m_out;
+  const double path = gt.PathLengthM();
+  const Transform E = gt.T_W_B.back().inverse() * est.T_W_B.back();
+  const Transform D = (gt.T_W_B.front().inverse() * gt.T_W_B.back()).inverse() *
+                      (est.T_W_B.front().inverse() * est.T_W_B.back());
+  m["path_length_m"] = path;
+  m["end_drift_m"] = (gt.T_W_B.back().translation() - est.T_W_B.back().translation()).norm();
+  m["end_rot_drift_deg"] = RadToDeg(RotationAngle(E));
+  m["rel_motion_trans_err_m"] = D.translation().norm();
+  m["rel_motion_rot_err_deg"] = RadToDeg(RotationAngle(D));
+  if (path > 0) {
+    m["end_drift_pct"] = 100.0 * m["end_drift_m"].get<double>() / path;
+    m["rot_drift_deg_per_m"] = m["end_rot_drift_deg"].get<double>() / path;
+  }
+  datasets::TrajectoryEvalOptions eo;
+  eo.alignment = datasets::Alignment::kNone;
+  eo.rpe.unit = datasets::RpeUnit::kFrames;
+  eo.rpe.delta = 1;
+  auto ev = datasets::EvaluateTrajectory(gt, est, eo);
+  if (ev.ok()) {
+    m["ate_unaligned_rmse_m"] = ev->ate_m.rmse;
+    m["rpe_frame_trans_rmse_m"] = ev->rpe.trans_m.rmse;
+    m["rpe_frame_rot_rmse_deg"] = ev->rpe.rot_deg.rmse;
+  }
+  if (est.size() >= 3) {
+    eo.alignment = datasets::Alignment::kSe3;
+    auto ea = datasets::EvaluateTrajectory(gt, est, eo);
+    if (ea.ok()) m["ate_rmse_m"] = ea->ate_m.rmse;
+  }
+  if (path >= 1.0) {
+    eo.alignment = datasets::Alignment::kNone;
+    eo.rpe.unit = datasets::RpeUnit::kMeters;
+    eo.rpe.delta = 1.0;
+    auto er = datasets::EvaluateTrajectory(gt, est, eo);
+    if (er.ok() && er->has_rpe) {
+      m["rpe_1m_trans_rmse_m"] = er->rpe.trans_m.rmse;
+      m["rpe_1m_rot_rmse_deg"] = er->rpe.rot_deg.rmse;
+      m["rpe_trans_pct"] = er->rpe.trans_pct.mean;
+    }
+  }
+}
+
+}  // namespace
+
+Status ReplayOptions::Validate() const {
+  if (dataset.empty()) return Status::InvalidInput("replay: no dataset given");
+  if (format != "euroc" && format != "kitti") {
+    return Status::InvalidInput(fmt::format("--format must be euroc or kitti, got '{}'", format));
+  }
+  if (out.empty()) return Status::InvalidInput("replay: no output folder given");
+  if (max_frames < 0) return Status::InvalidInput("--max-frames must be >= 0");
+  if (window_keyframes == 1 || window_keyframes < -1) {
+    return Status::InvalidInput("--window-keyframes must be -1, 0 or >= 2");
+  }
+  return Status::Ok();
+}
+
+const char* ToString(ReplayStatus s) {
+  switch (s) {
+    case ReplayStatus::kCompleted: return "completed";
+    case ReplayStatus::kInvalidInput: return "invalid_input";
+    case ReplayStatus::kNoFrames: return "no_frames";
+    case ReplayStatus::kIoError: return "io_error";
+  }
+  return "?";
+}
+
+const char* FrameStatusName(const vision::PoseEstimate& e) {
+  return e.inertial_only ? "inertial" : vision::ToString(e.status);
+}
+
+ReplaySummary RunReplayPipeline(const ReplayOptions& opt) {
+  if (Status s = opt.Validate(); !s.ok()) return Fail(ReplayStatus::kInvalidInput, s);
+  auto seq_or = opt.format == "euroc" ? datasets::ReadEuroc(opt.dataset) : datasets::ReadKittiOdometry(opt.dataset);
+  // Every reader failure is bad input here (missing folder, calibration, csv).
+  if (!seq_or.ok()) return Fail(ReplayStatus::kInvalidInput, Status::InvalidInput(seq_or.status().message()));
+  const datasets::StereoSequence& seq = *seq_or;
+  if (seq.frames.empty()) {
+    return Fail(ReplayStatus::kInvalidInput,
+                Status::InvalidInput(fmt::format("{}: the sequence has no stereo frames", opt.dataset)));
+  }
+  std::vector<ImuSample> imu;
+  if (opt.use_imu && seq.format == "euroc") {
+    auto imu_or = datasets::ReadEurocImu(opt.dataset);
+    if (imu_or.ok()) {
+      imu = std::move(imu_or->samples);
+    } else if (imu_or.status().code() != StatusCode::kNotFound) {
+      return Fail(ReplayStatus::kInvalidInput, Status::InvalidInput(imu_or.status().message()));
+    }
+  }
+  const fs::path cam_dir(opt.dataset);
+  auto c0 = ToVisionCalibration(seq.cam0, (cam_dir / "cam0 calibration").string());
+  if (!c0.ok()) return Fail(ReplayStatus::kInvalidInput, c0.status());
+  auto c1 = ToVisionCalibration(seq.cam1, (cam_dir / "cam1 calibration").string());
+  if (!c1.ok()) return Fail(ReplayStatus::kInvalidInput, c1.status());
+  auto rect_or = vision::Rectifier::Create(vision::StereoCalibration{*c0, *c1});
+  if (!rect_or.ok()) {
+    return Fail(ReplayStatus::kInvalidInput,
+                Status::InvalidInput(fmt::format("{}: calibration: {}", opt.dataset, rect_or.status().message())));
+  }
+  const vision::Rectifier& rect = *rect_or;
+
+  const std::size_t n_frames = opt.max_frames > 0 ? std::min<std::size_t>(seq.frames.size(), opt.max_frames)
+                                                  : seq.frames.size();
+  vision::VoPoseSourceOptions vo_opt = MakeVoOptions(opt);
+  if (Status vs = vo_opt.Validate(); !vs.ok()) return Fail(ReplayStatus::kInvalidInput, vs);
+  if (auto T0 = datasets::InterpolatePose(seq.ground_truth, seq.frames.front().t_ns)) vo_opt.T_W_B_initial = *T0;
+  vision::VoPoseSource vo(rect.rig(), vo_opt);
+
+  auto staged_or = StagedDirectory::Create(opt.out);
+  if (!staged_or.ok()) return Fail(ReplayStatus::kIoError, staged_or.status());
+  StagedDirectory& staged = *staged_or;
+
+  FrameLoopOutput o;
+  RunFrames(seq, rect, imu, n_frames, &vo, &o);
+  if (o.est.empty()) {
+    return Fail(ReplayStatus::kNoFrames, Status::Failed(fmt::format("{}: no frame could be read", opt.dataset)));
+  }
+
+  ReplaySummary r;
+  nlohmann::json& m = r.metrics;
+  m["dataset"] = opt.dataset;
+  m["format"] = seq.format;
+  m["seed"] = opt.seed;
+  m["frames"] = n_frames;
+  m["frames_estimated"] = o.est.size();
+  m["vo_failures"] = vo.vo_failures();
+  m["degraded_frames"] = o.degraded;
+  m["skipped_frames"] = o.skipped;
+  m["imu"] = vo.inertial();
+  m["imu_samples"] = o.imu_samples;
+  m["inertial_frames"] = o.inertial;
+  m["status_counts"] = o.status_counts;
+  m["matches_median"] = Percentile(o.matches, 0.5);
+  m["inliers_median"] = Percentile(o.inliers, 0.5);
+  m["vo_ms_median"] = Percentile(o.vo_ms, 0.5);
+  m["vo_ms_p95"] = Percentile(o.vo_ms, 0.95);
+  m["cloud_points"] = o.cloud.size();
+  m["rectified_input"] = rect.is_identity();
+  if (!seq.ground_truth.empty() && o.gt_at_frames.size() == o.est.size() && o.est.size() >= 2) {
+    AddAccuracy(o.gt_at_frames, o.est, &m);
+  }
+
+  const fs::path dir = staged.path();
+  Status ws = WriteFileAtomic(dir / "trajectory.tum", datasets::FormatTumTrajectory(o.est));
+  if (ws.ok()) ws = WriteFileAtomic(dir / "metrics.json", m.dump(2) + "\n");
+  if (ws.ok()) ws = WriteFileAtomic(dir / "frames.csv", o.frames_csv);
+  if (ws.ok()) ws = WriteFileAtomic(dir / "cloud.pcd", FormatPcd(o.cloud));
+  if (ws.ok()) ws = staged.Commit();
+  if (!ws.ok()) return Fail(ReplayStatus::kIoError, ws);
+  r.status = ReplayStatus::kCompleted;
+  r.error = Status::Ok();
+  r.trajectory = std::move(o.est);
+  r.used_imu = vo.inertial();
+  r.frames = static_cast<int>(n_frames);
+  r.skipped_frames = o.skipped;
+  return r;
+}
+
+}  // namespace asv::app
