@@ -147,6 +147,7 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
 
   const auto t_filter = Clock::now();
   const Transform& T_B_C = rig_.T_B_C0;
+  std::optional<Transform> T_W_C_measured;  // an accepted measurement's camera pose
   switch (step.mode) {
     case OdometryMode::kInitialised:
     case OdometryMode::kReinitialised:
@@ -161,6 +162,7 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
       ASV_CHECK(T_W_Ckf_.has_value(), "vo: a tracked frame without a keyframe pose");
       const Transform T_W_C = *T_W_Ckf_ * step.egomotion.T_C_Cref.inverse();
       const Transform T_W_B_meas = T_W_C * T_B_C.inverse();
+      T_W_C_measured = T_W_C;
       if (!first && GateRejects(T_W_B_meas, dt_s)) {
         out.mode = "rejected";
         out.status = PoseStatus::kRejected;
@@ -169,6 +171,7 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
           odometry_.DropKeyframe();
           consecutive_rejections_ = 0;
         }
+        T_W_C_measured.reset();
         NoMeasurement(first, dt_s, &out);
         break;
       }
@@ -199,8 +202,11 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
   const Transform T_W_B = inertial_active_ ? inertial_.Pose() : filter_.Pose();
   const Transform T_W_C = T_W_B * T_B_C;
   // A new keyframe is anchored at the current estimate (after a loss: the
-  // inertial propagation, or the held / extrapolated pose without IMU).
-  if (step.new_keyframe) T_W_Ckf_ = T_W_C;
+  // inertial propagation, or the held / extrapolated pose without IMU). Under
+  // the inertial filter a measured keyframe is anchored at its measurement
+  // instead, so the chain of keyframes stays the VO's own and the filter's
+  // residual against it is not chained into the anchors.
+  if (step.new_keyframe) T_W_Ckf_ = inertial_active_ && T_W_C_measured ? *T_W_C_measured : T_W_C;
   out.timings.filter_ms = MsSince(t_filter);
   out.T_W_B = T_W_B;
   out.covariance = inertial_active_ ? inertial_.PoseCovariance() : filter_.PoseCovariance();
