@@ -191,7 +191,10 @@ class VoPoseSource final : public PoseSource {
   bool inertial_active_ = false;
   bool started_ = false;
   SimTimeNs last_t_ns_ = 0;
-  // World pose of the left camera at the current keyframe.
+  // World pose of the left camera at the current keyframe: under the inertial
+  // filter a keyframe with a VO measurement is anchored at that measurement
+  // (the VO chain stays its own), one without at the propagated estimate;
+  // under the constant-velocity filter always at the filtered estimate.
   std::optional<Transform> T_W_Ckf_;
   int vo_failures_ = 0;
   int consecutive_rejections_ = 0;
