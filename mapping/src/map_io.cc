@@ -107,6 +107,8 @@ Result<std::size_t> ExportObstacleCloud(const VoxelGrid& grid, const std::filesy
   return n;
 }
 
+Status OctoMapImportOptions::Validate() const { return Status::Ok(); }
+
 Result<ImportStats> ImportOctoMapBinary(const std::filesystem::path& path, const OctoMapImportOptions& options,
                                         VoxelGrid* grid) {
   if (grid == nullptr) return Status::InvalidInput("ImportOctoMapBinary: no grid");

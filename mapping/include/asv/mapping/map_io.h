@@ -1,4 +1,4 @@
-// Interop of the voxel grid with OctoMap and PCL (issue 4): export of map.bt
+// Interop of the voxel grid with OctoMap and PCL: export of map.bt
 // (OctoMap binary), map.ot (ColorOcTree, a colour per state) and cloud.pcd
 // (obstacle cube centres, inlier count as intensity); import of an OctoMap .bt
 // as a prior map; point-cloud files (PCD, OctoMap ScanGraph .graph, plain text)
@@ -51,6 +51,7 @@ Result<std::size_t> ExportObstacleCloud(const VoxelGrid& grid, const std::filesy
 
 struct OctoMapImportOptions {
   bool import_free = true;  // also write the map's free leaves as observed-free cubes
+  Status Validate() const;  // every value is valid (kept for the Options idiom)
 };
 struct ImportStats {
   std::size_t occupied_cubes = 0, free_cubes = 0;
