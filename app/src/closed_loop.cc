@@ -76,7 +76,7 @@ class EstimatedVehicle final : public VehicleInterface {
 // profiling: map (oracle reveal and SetStates, distance field included),
 // monitor (path monitor and reactions after a map update), executive (user
 // module, task planner, plan supervisor tick incl. planning, world
-// observation), sim (dynamics); the perception stage keeps its own.
+// observation), sim (dynamics and IMU); the perception stage keeps its own.
 struct StageSeconds {
   double monitor = 0, executive = 0, sim = 0;
 };
@@ -169,19 +169,26 @@ Aabb PlanBounds(const Scenario& sc) {
   return b;
 }
 
+// A fault's progress over the run.
+struct FaultState {
+  bool started = false, ended = false;
+  double est_error_m = std::numeric_limits<double>::quiet_NaN();
+};
+
 // One run: the stages wired on the simulated clock. Per control tick t (the
 // vehicle at t): perception at the camera rate, pop-ups, the executive, the
 // world's observation of collisions and clearance, then the dynamics to t + dt.
 class ClosedLoop {
  public:
   ClosedLoop(const ClosedLoopOptions& o, StagedDirectory staged)
-      : o_(o), sc_(o.scenario), staged_(std::move(staged)), grid_(MapOptions(o)) {}
+      : o_(o), sc_(o.scenario), staged_(std::move(staged)), grid_(MapOptions(o)), faults_(o.faults.size()) {}
 
   Status Init();
   Result<ClosedLoopResult> Run();
 
  private:
   Status PerceptionTick(SimTimeNs t, const VehicleState& truth);
+  void FaultTick(SimTimeNs t, const PerceptionFrame* frame);
   void PopupStage(SimTimeNs t);
   void ExecutiveStage(SimTimeNs t);
   void PrintEvents(std::size_t from);
@@ -212,6 +219,7 @@ class ClosedLoop {
   std::vector<double> vo_ms_;
   std::vector<CapturedFrame> captured_;
   std::size_t next_capture_ = 0;
+  std::vector<FaultState> faults_;
   double odometer_ = 0.0;
   Eigen::Vector3d last_p_ = Eigen::Vector3d::Zero();
   std::string last_pose_mode_;
@@ -228,7 +236,8 @@ Status ClosedLoop::Init() {
   wopt.vehicle.disturbances.seed = DeriveSeed(o_.seed, "sim");
   wopt.vehicle.vehicle.size_m = VehicleBodySize();
   wopt.popup_speed_min_mps = sc_.mission.speed_min_mps;
-  wopt.imu = false;  // nothing consumes IMU samples
+  wopt.imu = o_.imu;
+  wopt.imu_model.seed = DeriveSeed(o_.seed, "imu");
   ASV_RETURN_IF_ERROR(wopt.Validate());
   const Transform T_start = PoseFromYaw(sc_.mission.start.p, sc_.mission.start.yaw_rad);
   world_ = std::make_unique<sim::World>(&sc_, wopt, T_start, sc_.mission.start_landed);
@@ -245,6 +254,7 @@ Status ClosedLoop::Init() {
   popt.speed_min_mps = sc_.mission.speed_min_mps;
   popt.speed_max_mps = sc_.mission.speed_max_mps;
   popt.seed = DeriveSeed(o_.seed, "planner");
+  popt.brake_decel_mps2 = wopt.vehicle.gains.brake_decel_mps2;
   ps_ = std::make_unique<executive::PlanSupervisor>(&grid_, PlanBounds(sc_), est_vehicle_.get(), &log_, popt);
   tp_->PostGoal(0, MissionGoal(sc_), false);
   return Status::Ok();
@@ -253,7 +263,9 @@ Status ClosedLoop::Init() {
 Status ClosedLoop::PerceptionTick(SimTimeNs t, const VehicleState& truth) {
   const bool capture =
       next_capture_ < o_.capture_times_s.size() && NsToSeconds(t) >= o_.capture_times_s[next_capture_] - 1e-9;
-  auto f = perception_->Frame(t, truth.T_W_B, odometer_, capture);
+  FaultTick(t, nullptr);
+  const bool black = sim::CameraBlackedOut(o_.faults, t);
+  auto f = perception_->Frame(t, truth.T_W_B, odometer_, world_->TakeImu(t), black, capture);
   if (!f.ok()) return f.status();
   if (f->captured) captured_.push_back(std::move(*f->captured));
   if (f->gt) traj_gt_.Add(f->gt->first, f->gt->second);
@@ -270,6 +282,7 @@ Status ClosedLoop::PerceptionTick(SimTimeNs t, const VehicleState& truth) {
     traj_est_.Add(NsToSeconds(e.t_ns), e.T_W_B);
     ps_->SetPoseDegraded(t, e.degraded);
   }
+  FaultTick(t, &*f);
   perception_->UpdateOracleMap(truth.T_W_B.translation());
   const auto m1 = Clock::now();
   ps_->OnMapUpdated(t);
@@ -280,6 +293,29 @@ Status ClosedLoop::PerceptionTick(SimTimeNs t, const VehicleState& truth) {
   }
   perception_->Advance();
   return Status::Ok();
+}
+
+// Fault events at a camera tick: fault_start before the frame (frame null),
+// fault_end after it, with the error of the estimate that arrived at the first
+// tick at or after the fault's end (vision: that of the last frame before it).
+void ClosedLoop::FaultTick(SimTimeNs t, const PerceptionFrame* frame) {
+  for (size_t i = 0; i < o_.faults.size(); ++i) {
+    const sim::SensorFault& f = o_.faults[i];
+    FaultState& s = faults_[i];
+    const std::string kind(sim::SensorFaultName(f.kind));
+    if (!frame && !s.started && t >= f.start_ns()) {
+      s.started = true;
+      log_.Emit(t, "fault_start").Add("kind", kind).Add("start_s", f.start_s).Add("duration_s", f.duration_s);
+      Print(fmt::format("[{:7.2f} s] fault: camera {} for {:.2f} s", NsToSeconds(t), kind, f.duration_s));
+    }
+    if (frame && s.started && !s.ended && t >= f.end_ns()) {
+      s.ended = true;
+      if (frame->est) s.est_error_m = (frame->est->T_W_B.translation() - frame->T_W_B_true_of_est.translation()).norm();
+      log_.Emit(t, "fault_end").Add("kind", kind).Add("est_error_m", s.est_error_m);
+      Print(fmt::format("[{:7.2f} s] fault end: camera {}, estimate error {:.3f} m", NsToSeconds(t), kind,
+                        s.est_error_m));
+    }
+  }
 }
 
 // Pop-up obstacles: shown when the time to collision along the flown path
@@ -349,16 +385,9 @@ void ClosedLoop::PrintEvents(std::size_t from) {
   }
 }
 
-// The clearance the hull must keep now: 0 (no contact) in the free-flight
-// modes; negative (none) in the contact, ground and teleoperation modes.
-double ClosedLoop::RequiredClearance() const {
-  switch (world_->truth().mode) {
-    case ControlMode::kHover:
-    case ControlMode::kFreeFlight:
-    case ControlMode::kBrake: return 0.0;
-    default: return -1.0;
-  }
-}
+// The clearance the hull must keep now: the md of the segment the plan
+// supervisor flies (negative: none applies, e.g. docked or in teleoperation).
+double ClosedLoop::RequiredClearance() const { return ps_->required_clearance_m(); }
 
 // Collisions and clearance of the true state (sim::World), as events.
 void ClosedLoop::WorldStage(SimTimeNs t) {
@@ -430,6 +459,10 @@ Result<ClosedLoopResult> ClosedLoop::Finish(SimTimeNs t, SimTimeNs t_end) {
   rec.min_centre_clearance_m = world_->min_centre_clearance_m();
   rec.min_free_flight_clearance_m = world_->min_free_flight_clearance_m();
   rec.clearance_violations = world_->clearance_violations();
+  for (size_t i = 0; i < o_.faults.size(); ++i) {
+    rec.faults.push_back(FaultRecord{std::string(sim::SensorFaultName(o_.faults[i].kind)), o_.faults[i].start_s,
+                                     o_.faults[i].duration_s, faults_[i].est_error_m});
+  }
   rec.stats = ps_->stats();
   rec.executed = executed_;
   rec.lp_m = 0;
@@ -493,6 +526,9 @@ Status ClosedLoopOptions::Validate() const {
     if (!(capture_times_s[i] >= 0) || (i > 0 && capture_times_s[i] < capture_times_s[i - 1])) {
       return Status::InvalidInput("capture times must be >= 0 and ascending");
     }
+  }
+  for (const sim::SensorFault& f : faults) {
+    if (Status s = f.Validate(); !s.ok()) return Status::InvalidInput("--fault: " + s.message());
   }
   return scenario.Validate();
 }

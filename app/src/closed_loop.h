@@ -1,10 +1,10 @@
 // The closed-loop runner behind `asv run`: wires the simulated world (sim:
-// vehicle dynamics, pop-up obstacles, collisions, clearance), rendering
+// vehicle dynamics, IMU, pop-up obstacles, collisions, clearance), rendering
 // and vision or the oracle perception (closed_loop_perception.h), the voxel map
 // (mapping) and the executive (task planner, user module, plan supervisor) on
 // one simulated clock: the executive and the vehicle's references at the
 // control rate (100 Hz), perception and map updates at the camera rate
-// (15 Hz). Deterministic for a seed (planning queries are bounded by solve
+// (15 Hz), the IMU at its rate (200 Hz). Deterministic for a seed (planning queries are bounded by solve
 // counts; see plan_supervisor.h). Writes the run's outputs (report.json,
 // trajectories, events.jsonl, map.bt, cloud.pcd, topdown.png) through a staged
 // directory, also when the mission fails.
@@ -21,6 +21,7 @@
 #include "asv/core/scenario.h"
 #include "asv/core/status.h"
 #include "asv/executive/command_script.h"
+#include "asv/sim/sensor_faults.h"
 #include "asv/vision/pose_source.h"
 
 namespace asv::app {
@@ -49,6 +50,12 @@ struct ClosedLoopOptions {
   // false: the paper's initially free grid. The oracle's map is always
   // initially free (it reveals the geometry within its horizon).
   bool unknown_space = true;
+  // The simulated IMU's samples since the previous camera frame go to the pose
+  // source (vision::PoseSourceInput::imu); false: none (the VO source keeps
+  // its constant-velocity filter).
+  bool imu = true;
+  // Injected sensor faults (camera blackouts), in any order.
+  std::vector<sim::SensorFault> faults;
   Status Validate() const;
 };
 

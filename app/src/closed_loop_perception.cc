@@ -84,7 +84,8 @@ Result<std::unique_ptr<PerceptionStage>> PerceptionStage::Create(const ClosedLoo
   }
   if (vision) m.cv_threads.emplace();
   if (vision && o.stereo_cloud) m.cloud_builder.emplace(m.rig, vision::StereoCloudOptions{});
-  const vision::VoPoseSourceOptions vo = ClosedLoopVoOptions(sc, m.rig, T_W_B_start);
+  vision::VoPoseSourceOptions vo = ClosedLoopVoOptions(sc, m.rig, T_W_B_start);
+  vo.use_imu = o.imu;
   vision::MocapPoseSourceOptions mo;
   mo.seed = DeriveSeed(o.seed, "mocap");
   auto ps = vision::MakePoseSource(o.pose, m.rig, vo, mo);
@@ -94,11 +95,12 @@ Result<std::unique_ptr<PerceptionStage>> PerceptionStage::Create(const ClosedLoo
 }
 
 Result<PerceptionFrame> PerceptionStage::Frame(SimTimeNs t, const Transform& T_W_B_true, double odometer,
-                                               bool capture) {
+                                               std::vector<ImuSample> imu, bool black, bool capture) {
   vision::PoseSourceInput in;
   in.t_ns = t;
   in.T_W_B_true = T_W_B_true;
-  if (options_.perception == "vision") return VisionFrame(std::move(in), odometer, capture);
+  in.imu = std::move(imu);
+  if (options_.perception == "vision") return VisionFrame(std::move(in), odometer, black, capture);
   return OracleFrame(std::move(in), capture);
 }
 
@@ -135,7 +137,8 @@ Result<vision::PoseEstimate> PerceptionStage::VisionWork(const vision::PoseSourc
   return r;
 }
 
-Result<PerceptionFrame> PerceptionStage::VisionFrame(vision::PoseSourceInput in, double odometer, bool capture) {
+Result<PerceptionFrame> PerceptionStage::VisionFrame(vision::PoseSourceInput in, double odometer, bool black,
+                                                     bool capture) {
   Impl& m = *impl_;
   PerceptionFrame out;
   std::future<Result<vision::PoseEstimate>> worker;
@@ -153,6 +156,10 @@ Result<PerceptionFrame> PerceptionStage::VisionFrame(vision::PoseSourceInput in,
     timings_.worker += m.worker_s;
   }
   if (!img.ok()) return img.status();
+  if (black) {
+    img->left = cv::Mat::zeros(img->left.size(), img->left.type());
+    img->right = cv::Mat::zeros(img->right.size(), img->right.type());
+  }
   if (capture) out.captured = CapturedFrame{NsToSeconds(in.t_ns), img->left.clone()};
   in.left = img->left;
   in.right = img->right;
@@ -161,11 +168,13 @@ Result<PerceptionFrame> PerceptionStage::VisionFrame(vision::PoseSourceInput in,
     if (!est->ok()) return est->status();
     out.est = std::move(**est);
     out.T_W_B_true_of_est = *m.prev_frame->T_W_B_true;
-    // A degraded estimate (VO lost or re-initialised) is not fed to the
-    // vehicle: the correction of the last measured frame stays, so the vehicle
-    // brakes and hovers on its last good estimate (the plan supervisor's
-    // reaction) instead of following a prediction.
-    out.steer = !out.est->degraded;
+    // An estimate that may not drive the controller (VO lost or re-initialised
+    // without an inertial propagation good enough) is not fed to the vehicle:
+    // the correction of the last usable frame stays, so the vehicle brakes and
+    // hovers on its last good estimate (the plan supervisor's reaction)
+    // instead of following a prediction. With the IMU the propagated pose
+    // keeps steering it while its uncertainty is small.
+    out.steer = out.est->usable_for_control;
   }
   m.prev_frame = std::move(in);
   return out;

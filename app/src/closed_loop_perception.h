@@ -7,10 +7,12 @@
 //   the PREVIOUS frame while this thread renders the current one. The estimate
 //   therefore arrives one camera period late, always the same way, so a run is
 //   deterministic; nothing else touches the grid or the pose source until the
-//   worker has returned.
+//   worker has returned. A camera blackout (sim/sensor_faults.h) replaces both
+//   images by black ones of the same size.
 // - Oracle (`--perception oracle`): the mocap pose of the current frame; the
 //   scenario's true geometry within the visibility horizon is set in the map
 //   in batches of travel (sim/oracle_perception.h).
+// Every frame carries the IMU samples since the previous frame.
 #pragma once
 
 #include <cstdint>
@@ -19,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "asv/core/imu.h"
 #include "asv/core/pose.h"
 #include "asv/core/status.h"
 #include "asv/vision/pose_source.h"
@@ -37,7 +40,8 @@ struct PerceptionFrame {
   std::optional<vision::PoseEstimate> est;
   Transform T_W_B_true_of_est = Transform::Identity();
   // The estimate may move the vehicle's frame of reference (EstimatedVehicle):
-  // vision only with a measured pose; the vehicle holds on its last good one.
+  // vision only with a pose usable for control (measured, or a short inertial
+  // propagation); otherwise the vehicle holds on its last good one.
   bool steer = false;
   // The ground-truth trajectory's sample of this tick (vision: the previous frame).
   std::optional<std::pair<double, Transform>> gt;
@@ -61,8 +65,9 @@ class PerceptionStage {
   bool Due(SimTimeNs t) const { return t >= next_frame_; }
   // The camera tick at t: images (unless oracle), the pose source's estimate,
   // the map insertion of measured points. `odometer` is the true distance
-  // flown (the grid's hover guard).
-  Result<PerceptionFrame> Frame(SimTimeNs t, const Transform& T_W_B_true, double odometer, bool capture);
+  // flown (the grid's hover guard); `imu` the samples since the last tick.
+  Result<PerceptionFrame> Frame(SimTimeNs t, const Transform& T_W_B_true, double odometer,
+                                std::vector<ImuSample> imu, bool black, bool capture);
   // After Frame: the oracle's map update at the true position (no-op with vision).
   void UpdateOracleMap(const Eigen::Vector3d& p_true);
   // Ends the tick: the next camera tick's time.
@@ -75,7 +80,7 @@ class PerceptionStage {
 
  private:
   PerceptionStage(const ClosedLoopOptions& options, mapping::VoxelGrid* grid);
-  Result<PerceptionFrame> VisionFrame(vision::PoseSourceInput in, double odometer, bool capture);
+  Result<PerceptionFrame> VisionFrame(vision::PoseSourceInput in, double odometer, bool black, bool capture);
   Result<PerceptionFrame> OracleFrame(vision::PoseSourceInput in, bool capture);
   Result<vision::PoseEstimate> VisionWork(const vision::PoseSourceInput& frame, double odometer);
 

@@ -43,6 +43,14 @@ nlohmann::json ReportJson(const RunRecord& r, const datasets::Trajectory& gt, co
   j["min_free_flight_clearance_m"] = Num(r.min_free_flight_clearance_m);
   j["min_centre_clearance_m"] = Num(r.min_centre_clearance_m);
   j["clearance_violations"] = r.clearance_violations;
+  nlohmann::json faults = nlohmann::json::array();
+  nlohmann::json fault_errors = nlohmann::json::array();
+  for (const FaultRecord& f : r.faults) {
+    faults.push_back({{"kind", f.kind}, {"start_s", f.start_s}, {"duration_s", f.duration_s}});
+    fault_errors.push_back(Num(f.est_error_at_end_m));
+  }
+  j["faults"] = faults;
+  j["est_error_at_fault_end_m"] = fault_errors;
   j["goal_error_m"] = r.goal_error_m ? Num(*r.goal_error_m) : nlohmann::json(nullptr);
   j["goal_yaw_error_deg"] = r.goal_yaw_error_deg ? Num(*r.goal_yaw_error_deg) : nlohmann::json(nullptr);
   if (r.inspection) {

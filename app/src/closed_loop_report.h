@@ -28,6 +28,14 @@ class VoxelGrid;
 
 namespace asv::app {
 
+// An injected fault and the estimate's position error at its end (NaN when
+// the run ended first).
+struct FaultRecord {
+  std::string kind;
+  double start_s = 0.0, duration_s = 0.0;
+  double est_error_at_end_m = 0.0;
+};
+
 struct RunRecord {
   std::string scenario, perception, pose, status;
   std::uint64_t seed = 1;
@@ -41,6 +49,7 @@ struct RunRecord {
   double min_free_flight_clearance_m = 0.0;
   double min_centre_clearance_m = 0.0;
   int clearance_violations = 0;
+  std::vector<FaultRecord> faults;
   std::optional<double> goal_error_m, goal_yaw_error_deg;
   bool inspection = false, vision = false;
   std::vector<double> vo_ms;

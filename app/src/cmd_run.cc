@@ -1,6 +1,6 @@
 // `asv run [SCENARIO] [--out DIR] [--seed N] [--commands FILE] [--interactive]
-//          [--perception vision|oracle] [--pose vo|mocap]`: a closed-loop
-// mission (closed_loop.h).
+//          [--perception vision|oracle] [--pose vo|mocap] [--no-imu]
+//          [--fault blackout:T:D]...`: a closed-loop mission (closed_loop.h).
 // Without SCENARIO: indoor-test1 with its Inspect goal (`make demo`).
 #include <cstdio>
 #include <string>
@@ -8,6 +8,7 @@
 
 #include "asv/core/scenario_catalog.h"
 #include "asv/executive/command_script.h"
+#include "asv/sim/sensor_faults.h"
 #include "closed_loop.h"
 #include "command.h"
 
@@ -27,6 +28,8 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     std::vector<double> capture_s;
     bool no_stereo_cloud = false;
     bool unknown_space = true;
+    bool no_imu = false;
+    std::vector<std::string> faults;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = root.add_subcommand("run", "Closed-loop mission in a scenario (default: indoor-test1, Inspect)");
@@ -43,6 +46,11 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
                 "vision: map the VO inliers only (no block-matching mapping cloud)");
   sub->add_option("--unknown-space", args->unknown_space,
                   "vision: never-observed cubes are unknown (the planner's unknown cost), true or false");
+  sub->add_flag("--no-imu", args->no_imu, "no IMU samples for the pose source (VO keeps its constant-velocity filter)");
+  sub->add_option("--fault", args->faults,
+                  "inject a sensor fault; blackout:T:D = black camera frames from simulated time T for D seconds "
+                  "(repeatable)")
+      ->take_all();
   sub->add_option("--capture-at", args->capture_s,
                   "simulated times (s, ascending, comma-separated): write the left camera frame of the first camera "
                   "tick at or after each to DIR/frames/left_<ms>.png")
@@ -61,6 +69,12 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     o.capture_times_s = args->capture_s;
     o.stereo_cloud = !args->no_stereo_cloud;
     o.unknown_space = args->unknown_space;
+    o.imu = !args->no_imu;
+    for (const std::string& text : args->faults) {
+      auto f = sim::ParseSensorFault(text);
+      if (!f.ok()) return ReportStatus("run", Status::InvalidInput("--fault " + f.status().message()));
+      o.faults.push_back(*f);
+    }
     if (!args->commands.empty()) {
       auto cmds = executive::LoadCommandScript(args->commands);
       if (!cmds.ok()) return ReportStatus("run", cmds.status());
