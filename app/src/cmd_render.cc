@@ -1,8 +1,12 @@
 // `asv render SCENARIO --out DIR [--frames N | --duration S] [--trajectory FILE.tum]
-//  [--seed N] [--noise SIGMA] [--threads N] [--rate HZ]`: renders a stereo
-// sequence of a scenario (issue 2, "Command line") and writes it in the EuRoC
-// ASL layout (cam0, cam1, depth0 16-bit mm, state_groundtruth_estimate0).
-// Without --trajectory the body flies render::DefaultFlight at the camera rate.
+//  [--seed N] [--noise SIGMA] [--threads N] [--rate HZ] [--no-imu]`: renders a
+// stereo sequence of a scenario and writes it in the EuRoC ASL layout (cam0,
+// cam1, depth0 16-bit mm, state_groundtruth_estimate0, imu0).
+// Without --trajectory the body flies render::DefaultFlight at the camera rate,
+// and imu0 holds the simulated IMU (sim/imu_model.h, seed DeriveSeed(seed,
+// "imu"), EuRoC noise densities) on the same flight sampled at the IMU rate;
+// with --trajectory there is no imu0 (a TUM file's poses are too sparse to
+// differentiate twice).
 // Output is staged and moved into place at the end: a failure leaves nothing.
 #include <cmath>
 #include <cstdio>
@@ -15,10 +19,13 @@
 #include "asv/core/io.h"
 #include "asv/core/scenario_catalog.h"
 #include "asv/core/time.h"
+#include "asv/core/random.h"
 #include "asv/datasets/euroc.h"
+#include "asv/datasets/euroc_imu.h"
 #include "asv/datasets/trajectory.h"
 #include "asv/render/default_flight.h"
 #include "asv/render/stereo_renderer.h"
+#include "asv/sim/imu_model.h"
 #include "command.h"
 
 namespace asv::app {
@@ -35,6 +42,7 @@ struct RenderArgs {
   double noise = 0.0;
   int threads = 1;
   double rate_hz = 15.0;
+  bool no_imu = false;
 };
 
 struct Frame {
@@ -71,6 +79,34 @@ Result<std::vector<Frame>> Poses(const Scenario& sc, const RenderArgs& a) {
   return frames;
 }
 
+// The IMU on the default flight of `duration_s` seconds: the flight sampled at
+// the IMU rate, velocities by central differences, so a reading's
+// acceleration is the mean over its interval.
+Result<std::vector<ImuSample>> FlightImu(const Scenario& sc, double duration_s, const sim::ImuModelOptions& io) {
+  render::FlightOptions fo;
+  fo.rate_hz = io.noise.rate_hz;
+  fo.duration_s = duration_s + 2.0 / io.noise.rate_hz;  // one sample beyond the end for the differences
+  auto flight = render::DefaultFlight(sc, fo);
+  if (!flight.ok()) return flight.status();
+  const auto& f = *flight;
+  const double dt = 1.0 / io.noise.rate_hz;
+  auto state = [&](std::size_t k) {
+    VehicleState s;
+    s.t = f[k].t;
+    s.T_W_B = f[k].T_W_B;
+    const std::size_t lo = k > 0 ? k - 1 : 0, hi = std::min(k + 1, f.size() - 1);
+    s.v_W = (f[hi].T_W_B.translation() - f[lo].T_W_B.translation()) / (static_cast<double>(hi - lo) * dt);
+    return s;
+  };
+  std::vector<ImuSample> out;
+  if (f.size() < 3) return out;
+  sim::ImuModel imu(io, state(0));
+  for (std::size_t k = 1; k + 1 < f.size() && NsToSeconds(f[k].t) <= duration_s + 1e-9; ++k) {
+    out.push_back(imu.Sample(state(k)));
+  }
+  return out;
+}
+
 Status RunRender(const RenderArgs& a) {
   if (a.frames && *a.frames < 1) return Status::InvalidInput(fmt::format("--frames must be >= 1, got {}", *a.frames));
   if (a.duration_s && !(*a.duration_s > 0)) {
@@ -104,9 +140,18 @@ Status RunRender(const RenderArgs& a) {
     ASV_RETURN_IF_ERROR(writer->Add(f.t, img->left, img->right, img->depth_m, f.T_W_B));
   }
   ASV_RETURN_IF_ERROR(writer->Finish());
+  std::size_t n_imu = 0;
+  if (a.trajectory.empty() && !a.no_imu) {
+    sim::ImuModelOptions io;
+    io.seed = DeriveSeed(a.seed, "imu");
+    auto samples = FlightImu(*sc, NsToSeconds(poses->back().t), io);
+    if (!samples.ok()) return samples.status();
+    ASV_RETURN_IF_ERROR(datasets::WriteEurocImu(staged->path(), *samples, io.noise));
+    n_imu = samples->size();
+  }
   ASV_RETURN_IF_ERROR(staged->Commit());
-  std::printf("asv render: %zu stereo frames of %s written to %s\n", poses->size(), sc->name.c_str(),
-              (std::filesystem::path(a.out) / "mav0").string().c_str());
+  std::printf("asv render: %zu stereo frames and %zu IMU samples of %s written to %s\n", poses->size(), n_imu,
+              sc->name.c_str(), (std::filesystem::path(a.out) / "mav0").string().c_str());
   return Status::Ok();
 }
 
@@ -124,6 +169,7 @@ void AddRenderCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--noise", args->noise, "Gaussian image noise, grey levels (default 0)");
   sub->add_option("--threads", args->threads, "llvmpipe rasterizer threads (default 1)");
   sub->add_option("--rate", args->rate_hz, "Camera rate of the default flight, Hz (default 15)");
+  sub->add_flag("--no-imu", args->no_imu, "Do not write mav0/imu0 (the simulated IMU of the default flight)");
   table.Add(sub, [args] { return ReportStatus("render", RunRender(*args)); });
 }
 
