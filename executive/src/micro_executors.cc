@@ -47,8 +47,10 @@ class HoldExecutor final : public MicroExecutor {
 // Speed bound of a monitored flight in a map that keeps unknown space (the
 // trajectory's clock is slowed by the ratio of bounded to planned speed;
 // micro_t0 moves on):
-//  - stop inside observed-free space: v <= sqrt(2 a d_free), a the brake
-//    deceleration, d_free the observed-free distance ahead (FreeDistanceAhead);
+//  - stop inside observed-free space: v <= sqrt(2 a d_free), d_free the
+//    observed-free distance ahead (FreeDistanceAhead), a the smaller of the
+//    brake deceleration and the trajectory's acceleration limit (a gentle
+//    stop: a hard one pitches the camera and costs the odometry its track);
 //    held still for kGovernorStallS the bound lets go for the rest of the
 //    trajectory (event unknown_stall): the camera cannot see there (a climb);
 //  - the clearance reaction's slow-down: while the hull's clearance on the map
@@ -76,7 +78,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   ctx.governor_t = t;
   if (!m.monitored || !ctx.MapKeepsUnknown() || prev < 0 || t <= prev) return 1.0;
   const double dt = NsToSeconds(t - prev);
-  const double a = ctx.opt.brake_decel_mps2;
+  const double a = std::min(ctx.opt.brake_decel_mps2, ctx.opt.max_acc_mps2);
   const double v = ctx.traj->Sample(Elapsed(ctx, t)).v_W.norm();
   double v_free = std::numeric_limits<double>::infinity();
   if (!ctx.governor_released) {

@@ -104,7 +104,7 @@ struct Flight {
 // ---- Hysteresis -----------------------------------------------------------
 
 // A pose that drops out for one frame in two (a single degraded frame
-// between good ones) never lasts the 0.1 s dwell: no reaction at all.
+// between good ones) never lasts the 0.15 s dwell: no reaction at all.
 TEST(PoseHysteresis, SingleFrameDropOutsDoNotBrake) {
   Flight f(false, {1, 2, 1}, {5, 2, 1});
   f.Start();

@@ -85,13 +85,13 @@ struct PlanSupervisorOptions {
   // Hysteresis of the pose's health (SetPoseDegraded): the pose counts as
   // degraded once the source has reported it degraded for degrade_dwell_s
   // without a break, and as recovered once it has reported it good for
-  // recover_dwell_s without a break. At 15 Hz, 0.1 s is the third degraded
+  // recover_dwell_s without a break. At 15 Hz, 0.15 s is a third degraded
   // frame in a row (one or two dropped frames do not brake; the held estimate
-  // lags the vehicle by at most 0.13 s x 0.3 m/s = 4 cm, inside the free-flight
+  // lags the vehicle by at most 0.2 s x 0.3 m/s = 6 cm, inside the free-flight
   // tracking tolerance); 1.0 s is 15 good frames in a row, the time the
   // odometry needs to settle on a new keyframe, so a pose that drops in and out
   // is one reaction, not one per drop-out. 0 and 0: every change counts.
-  double pose_degrade_dwell_s = 0.1;
+  double pose_degrade_dwell_s = 0.15;
   double pose_recover_dwell_s = 1.0;
   std::uint64_t seed = 1;
   Status Validate() const;
