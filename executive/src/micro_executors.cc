@@ -55,7 +55,8 @@ class HoldExecutor final : public MicroExecutor {
 //    trajectory (event unknown_stall): the camera cannot see there (a climb);
 //  - the clearance reaction's slow-down: while the hull's clearance on the map
 //    (estimated pose) is below the segment's md, v <= ms of that clearance (the
-//    segment-constraint rule, section 1.2), event clearance_low on entry.
+//    segment-constraint rule, section 1.2; at least the cautious speed),
+//    event clearance_low on entry.
 constexpr double kGovernorStallS = 3.0;
 
 double ClearanceSpeed(const SupervisorContext& ctx, SimTimeNs t, bool* low) {
@@ -68,7 +69,9 @@ double ClearanceSpeed(const SupervisorContext& ctx, SimTimeNs t, bool* low) {
   planning::ConstraintOptions co;
   co.speed_min_mps = ctx.opt.speed_min_mps;
   co.speed_max_mps = ctx.opt.speed_max_mps;
-  return planning::ConstraintFromDistance(std::max(0.0, clearance), co).max_speed_mps;
+  // At least the mission's cautious speed: ms falls to 0 at the hull bound,
+  // and stopping there is the brake-and-back-off reaction's job, not a stall.
+  return std::max(ctx.opt.speed_min_mps, planning::ConstraintFromDistance(std::max(0.0, clearance), co).max_speed_mps);
 }
 
 // Returns the rate of the trajectory's clock this tick (1: not slowed).
