@@ -50,6 +50,7 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--fault", args->faults,
                   "inject a sensor fault; blackout:T:D = black camera frames from simulated time T for D seconds "
                   "(repeatable)")
+      ->allow_extra_args(false)
       ->take_all();
   sub->add_option("--capture-at", args->capture_s,
                   "simulated times (s, ascending, comma-separated): write the left camera frame of the first camera "
