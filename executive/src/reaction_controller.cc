@@ -215,13 +215,14 @@ std::optional<QueueEdit> ReactionController::TryEscape(SimTimeNs t, const PathEv
   // beside an object the camera has not seen: targets in cubes the camera's
   // rays crossed (observed free) come first.
   const mapping::VoxelGrid* grid = c.grid;
+  if (grid->options().initial_state == mapping::CellState::kUnknown)
+    eo.preferred = [grid](const Eigen::Vector3d& p) { return grid->StateAt(p) == mapping::CellState::kFree; };
   if (c.MapKeepsUnknown()) {
     // Nothing flies into space it has not seen: the target lies in an
     // observed-free cube and keeps the clearance from unknown cubes out to the
     // stop distance, and so does every point of the path beyond the hull's own
     // sphere at the start. No such escape: the caller brakes and hovers.
     const SupervisorContext* cp = &c;
-    eo.preferred = [grid](const Eigen::Vector3d& p) { return grid->StateAt(p) == mapping::CellState::kFree; };
     eo.admissible = [grid, cp](const Eigen::Vector3d& p) {
       return grid->StateAt(p) == mapping::CellState::kFree && cp->ClearOfUnknown(p);
     };

@@ -170,7 +170,7 @@ void SupervisorContext::ClearTrajectory() {
 }
 
 bool SupervisorContext::MapKeepsUnknown() const {
-  return grid->options().initial_state == mapping::CellState::kUnknown;
+  return opt.keep_out_of_unknown && grid->options().initial_state == mapping::CellState::kUnknown;
 }
 
 double SupervisorContext::StopDistance() const {

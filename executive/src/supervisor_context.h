@@ -121,7 +121,8 @@ struct SupervisorContext {
   void ClearTrajectory();
 
   // True when the map keeps unknown space (never-observed cubes are unknown:
-  // vision runs); the reactions that keep away from unknown space apply then.
+  // vision runs) and the options ask to keep out of it; the reactions that
+  // keep away from unknown space apply then.
   bool MapKeepsUnknown() const;
   // The distance the vehicle needs to stop from the mission's top speed with
   // its brake, metres: v_max^2 / (2 brake_decel).

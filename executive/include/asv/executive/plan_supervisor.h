@@ -92,6 +92,9 @@ struct PlanSupervisorOptions {
   // odometry needs to settle on a new keyframe, so a pose that drops in and out
   // is one reaction, not one per drop-out. 0 and 0: every change counts.
   double pose_degrade_dwell_s = 0.15;
+  // In a map that keeps unknown space: escapes only into observed-free space,
+  // the speed bound v <= sqrt(2 a d_free) and the clearance reaction.
+  bool keep_out_of_unknown = true;
   double pose_recover_dwell_s = 1.0;
   std::uint64_t seed = 1;
   Status Validate() const;
