@@ -385,9 +385,15 @@ void ClosedLoop::PrintEvents(std::size_t from) {
   }
 }
 
-// The clearance the hull must keep now: the md of the segment the plan
-// supervisor flies (negative: none applies, e.g. docked or in teleoperation).
-double ClosedLoop::RequiredClearance() const { return ps_->required_clearance_m(); }
+// The clearance the hull must keep from every true surface now: the md of the
+// segment the plan supervisor flies (negative: none applies, e.g. docked or in
+// teleoperation), at most ClosedLoopOptions::clearance_cap_m. md is planned on
+// the map of its time (up to 1.5 m in open space); a surface first seen after
+// the segment was planned is kept at the cap until the reaction replans.
+double ClosedLoop::RequiredClearance() const {
+  const double md = ps_->required_clearance_m();
+  return md < 0 ? md : std::min(md, o_.clearance_cap_m);
+}
 
 // Collisions and clearance of the true state (sim::World), as events.
 void ClosedLoop::WorldStage(SimTimeNs t) {
@@ -518,6 +524,7 @@ Status ClosedLoopOptions::Validate() const {
     return Status::InvalidInput("--perception must be vision or oracle, got '" + perception + "'");
   }
   if (pose != "vo" && pose != "mocap") return Status::InvalidInput("--pose must be vo or mocap, got '" + pose + "'");
+  if (!(clearance_cap_m >= 0 && clearance_cap_m < 10)) return Status::InvalidInput("clearance cap must be in [0, 10) m");
   if (pose == "vo" && perception != "vision") {
     return Status::InvalidInput("--pose vo needs --perception vision (VO runs on the rendered images)");
   }

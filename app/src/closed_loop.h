@@ -54,6 +54,10 @@ struct ClosedLoopOptions {
   // source (vision::PoseSourceInput::imu); false: none (the VO source keeps
   // its constant-velocity filter).
   bool imu = true;
+  // The clearance contract: in the free-flight modes the hull keeps
+  // min(segment md, clearance_cap_m) from every true surface (metres; one map
+  // cube: the map locates a surface to within its resolution).
+  double clearance_cap_m = 0.10;
   // Injected sensor faults (camera blackouts), in any order.
   std::vector<sim::SensorFault> faults;
   Status Validate() const;

@@ -21,8 +21,8 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     std::uint64_t seed = 1;
     std::string commands;
     bool interactive = false;
-    std::string perception = "oracle";
-    std::string pose = "mocap";
+    std::string perception = "vision";
+    std::string pose;  // empty: vo with vision, mocap with the oracle
     double max_time_s = 0.0;
     bool quiet = false;
     std::vector<double> capture_s;
@@ -38,8 +38,8 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--seed", args->seed, "master seed");
   sub->add_option("--commands", args->commands, "script of user commands: lines '<sim-time-s> <command> [args]'");
   sub->add_flag("--interactive", args->interactive, "read user commands from standard input (real-time pacing)");
-  sub->add_option("--perception", args->perception, "vision or oracle");
-  sub->add_option("--pose", args->pose, "vo or mocap");
+  sub->add_option("--perception", args->perception, "vision (default: the rendered stereo rig) or oracle");
+  sub->add_option("--pose", args->pose, "vo or mocap (default: vo with vision, mocap with the oracle)");
   sub->add_option("--max-time", args->max_time_s, "simulated time limit, s (default from the mission)");
   sub->add_flag("--quiet", args->quiet, "no per-action lines or summary");
   sub->add_flag("--no-stereo-cloud", args->no_stereo_cloud,
@@ -63,7 +63,7 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     o.scenario = *sc;
     o.seed = args->seed;
     o.perception = args->perception;
-    o.pose = args->pose;
+    o.pose = !args->pose.empty() ? args->pose : (args->perception == "oracle" ? "mocap" : "vo");
     o.interactive = args->interactive;
     o.max_sim_time_s = args->max_time_s;
     o.print = !args->quiet;
