@@ -12,15 +12,12 @@
 #include <opencv2/core.hpp>
 
 #include "asv/core/random.h"
+#include "pose_filter_internal.h"
 
 namespace asv::vision {
 namespace {
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
+using internal::Skew;
 
 // Pinhole reprojection of p_ref into one camera of the current rig; offset_x is
 // the camera's x position in the left camera frame (0 left, baseline right).

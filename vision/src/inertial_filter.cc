@@ -7,15 +7,12 @@
 #include <Eigen/Eigenvalues>
 
 #include "asv/vision/kalman_filter.h"
+#include "pose_filter_internal.h"
 
 namespace asv::vision {
 namespace {
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return S;
-}
+using internal::Skew;
 
 double Sq(double x) { return x * x; }
 
@@ -151,38 +148,19 @@ double InertialFilter::Update(const Transform& T_W_B_measured, const Eigen::Matr
   Eigen::Matrix<double, 6, 1> r;
   Eigen::Matrix<double, 6, 6> Rm;
   Residual(T_W_B_measured, cov, &r, &Rm);
-  Eigen::Matrix<double, 6, 15> H = Eigen::Matrix<double, 6, 15>::Zero();
-  H.block<3, 3>(0, 6) = Eigen::Matrix3d::Identity();
-  H.block<3, 3>(3, 0) = Eigen::Matrix3d::Identity();
-  const Eigen::Matrix<double, 6, 15> HP = H * P_;
-  const Eigen::Matrix<double, 6, 6> S = HP * H.transpose() + Rm;
-  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(S);
-  const Eigen::Matrix<double, 15, 6> K = ldlt.solve(HP).transpose();  // P H^T S^-1
-  const Eigen::Matrix<double, 15, 1> dx = K * r;
-  const double nis = r.dot(ldlt.solve(r));
-
+  Eigen::Matrix<double, 15, 1> dx;
+  const double nis = internal::PoseUpdate<15>(r, Rm, &P_, &dx);
   p_ += dx.segment<3>(0);
   v_ += dx.segment<3>(3);
   q_ = (q_ * QuatExp(dx.segment<3>(6))).normalized();
   bg_ += dx.segment<3>(9);
   ba_ += dx.segment<3>(12);
-  // Joseph form keeps P symmetric positive definite.
-  const Matrix15d IKH = Matrix15d::Identity() - K * H;
-  P_ = IKH * P_ * IKH.transpose() + K * Rm * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose());
   return nis;
 }
 
 Transform InertialFilter::Pose() const { return MakeTransform(q_, p_); }
 
-Eigen::Matrix<double, 6, 6> InertialFilter::PoseCovariance() const {
-  Eigen::Matrix<double, 6, 6> C;
-  C.topLeftCorner<3, 3>() = P_.block<3, 3>(6, 6);
-  C.topRightCorner<3, 3>() = P_.block<3, 3>(6, 0);
-  C.bottomLeftCorner<3, 3>() = P_.block<3, 3>(0, 6);
-  C.bottomRightCorner<3, 3>() = P_.block<3, 3>(0, 0);
-  return C;
-}
+Eigen::Matrix<double, 6, 6> InertialFilter::PoseCovariance() const { return internal::PoseCovarianceBlock<15>(P_); }
 
 double InertialFilter::PositionSigmaM() const { return MaxSigma(P_.block<3, 3>(0, 0)); }
 double InertialFilter::OrientationSigmaRad() const { return MaxSigma(P_.block<3, 3>(6, 6)); }

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "pose_filter_internal.h"
+
 namespace asv::vision {
 
 Eigen::Quaterniond QuatExp(const Eigen::Vector3d& theta) {
@@ -114,35 +116,17 @@ double PoseKalmanFilter::Update(const Transform& T_W_B_measured, const Eigen::Ma
   r.head<3>() = QuatLog(q_.conjugate() * q_m);
   r.tail<3>() = T_W_B_measured.translation() - p_;
 
-  Eigen::Matrix<double, 6, 12> H = Eigen::Matrix<double, 6, 12>::Zero();
-  H.block<3, 3>(0, 6) = Eigen::Matrix3d::Identity();
-  H.block<3, 3>(3, 0) = Eigen::Matrix3d::Identity();
-  const Eigen::Matrix<double, 6, 6> S = H * P_ * H.transpose() + Rm;
-  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(S);
-  const Eigen::Matrix<double, 12, 6> K = (ldlt.solve(H * P_)).transpose();  // P H^T S^-1
-  const Eigen::Matrix<double, 12, 1> dx = K * r;
-  const double nis = r.dot(ldlt.solve(r));
-
+  Eigen::Matrix<double, 12, 1> dx;
+  const double nis = internal::PoseUpdate<12>(r, Rm, &P_, &dx);
   p_ += dx.segment<3>(0);
   v_ += dx.segment<3>(3);
   q_ = (q_ * QuatExp(dx.segment<3>(6))).normalized();
   w_ += dx.segment<3>(9);
-  // Joseph form keeps P symmetric positive definite.
-  const Matrix12d IKH = Matrix12d::Identity() - K * H;
-  P_ = IKH * P_ * IKH.transpose() + K * Rm * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose());
   return nis;
 }
 
 Transform PoseKalmanFilter::Pose() const { return MakeTransform(q_, p_); }
 
-Eigen::Matrix<double, 6, 6> PoseKalmanFilter::PoseCovariance() const {
-  Eigen::Matrix<double, 6, 6> C;
-  C.topLeftCorner<3, 3>() = P_.block<3, 3>(6, 6);
-  C.topRightCorner<3, 3>() = P_.block<3, 3>(6, 0);
-  C.bottomLeftCorner<3, 3>() = P_.block<3, 3>(0, 6);
-  C.bottomRightCorner<3, 3>() = P_.block<3, 3>(0, 0);
-  return C;
-}
+Eigen::Matrix<double, 6, 6> PoseKalmanFilter::PoseCovariance() const { return internal::PoseCovarianceBlock<12>(P_); }
 
 }  // namespace asv::vision
