@@ -1,6 +1,7 @@
 #include "closed_loop.h"
 
 #include <algorithm>
+#include <map>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -217,6 +218,10 @@ class ClosedLoop {
   datasets::Trajectory traj_gt_, traj_est_;
   std::vector<Eigen::Vector3d> executed_;
   std::vector<double> vo_ms_;
+  // Frames per pose status, and the frames without an accepted VO measurement
+  // (lost, re-initialised: tracking and relocalisation failed, rejected).
+  std::map<std::string, int> pose_status_counts_;
+  int vo_failures_ = 0;
   std::vector<CapturedFrame> captured_;
   std::size_t next_capture_ = 0;
   std::vector<FaultState> faults_;
@@ -273,6 +278,11 @@ Status ClosedLoop::PerceptionTick(SimTimeNs t, const VehicleState& truth) {
     const vision::PoseEstimate& e = *f->est;
     if (f->steer) est_vehicle_->SetEstimate(e.T_W_B, f->T_W_B_true_of_est);
     vo_ms_.push_back(e.timings.total_ms);
+    ++pose_status_counts_[vision::ToString(e.status)];
+    if (e.status == vision::PoseStatus::kReinitialised || e.status == vision::PoseStatus::kLost ||
+        e.status == vision::PoseStatus::kRejected) {
+      ++vo_failures_;
+    }
     if (e.mode != last_pose_mode_) {
       // Tracking state changes of the pose source (VO lost / relocalised), at
       // the time of the frame they belong to.
@@ -481,6 +491,8 @@ Result<ClosedLoopResult> ClosedLoop::Finish(SimTimeNs t, SimTimeNs t_end) {
                    sc_.mission.task == TaskKind::kInspect;
   rec.vision = o_.perception == "vision";
   rec.vo_ms = vo_ms_;
+  rec.vo_failures = vo_failures_;
+  rec.pose_status_counts = pose_status_counts_;
   rec.success = achieved_ && rec.collisions == 0 && target_problem_.empty();
   if (rec.success) {
     rec.status = "success";

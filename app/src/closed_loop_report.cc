@@ -71,6 +71,8 @@ nlohmann::json ReportJson(const RunRecord& r, const datasets::Trajectory& gt, co
     }
     j["vo_ms_median"] = Percentile(r.vo_ms, 0.5);
     j["vo_ms_p95"] = Percentile(r.vo_ms, 0.95);
+    j["vo_failures"] = r.vo_failures;
+    j["pose_status_counts"] = r.pose_status_counts;
   }
   j["plans"] = r.stats.plans;
   j["events"] = r.n_events;

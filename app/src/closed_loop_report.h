@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -53,6 +54,8 @@ struct RunRecord {
   std::optional<double> goal_error_m, goal_yaw_error_deg;
   bool inspection = false, vision = false;
   std::vector<double> vo_ms;
+  int vo_failures = 0;                            // frames without an accepted VO measurement
+  std::map<std::string, int> pose_status_counts;  // frames per vision::PoseStatus name
   executive::SupervisorStats stats;
   std::vector<Eigen::Vector3d> executed;  // true positions at the control rate
   std::size_t n_events = 0;
