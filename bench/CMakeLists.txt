@@ -27,6 +27,8 @@ if(ASV_BUILD_BENCH)
     if(TARGET asv_benchlib)
       target_link_libraries(asv_bench_${_n} PRIVATE asv_benchlib)
     endif()
+    # Where the real data sets are (../shared/data beside the repository), as the tests have it.
+    target_compile_definitions(asv_bench_${_n} PRIVATE ASV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
     asv_apply_flags(asv_bench_${_n})
   endforeach()
 endif()

@@ -47,10 +47,11 @@ CameraCalibration ToVision(const asv::datasets::CameraCalibration& c) {
   return v;
 }
 
-// ../shared/data next to the repository (as the tests use it), or $ASV_SHARED_DATA_DIR.
+// ../shared/data next to the repository (the build's ASV_SHARED_DATA_DIR, as the
+// tests use it), or the environment's $ASV_SHARED_DATA_DIR.
 fs::path SharedData() {
   if (const char* env = std::getenv("ASV_SHARED_DATA_DIR")) return env;
-  return fs::path(__FILE__).parent_path().parent_path().parent_path() / "shared" / "data";
+  return ASV_SHARED_DATA_DIR;
 }
 
 // Loaded by each benchmark before its timing loop (no shared state).
