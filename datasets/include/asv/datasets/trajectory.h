@@ -1,4 +1,4 @@
-// Trajectories and their file formats (issue 2 "datasets", issue 3 "eval traj"):
+// Trajectories and their file formats (read by the dataset readers and `asv eval traj`):
 //   TUM:   one pose a line, "t x y z qx qy qz qw" (seconds, metres, unit quaternion
 //          of T_W_B with w last); '#' starts a comment line.
 //   KITTI: one pose a line, the 12 entries of the 3 x 4 matrix [R | t] row-major;
