@@ -34,6 +34,7 @@ struct StereoCloudBuilder::Impl {
   StereoCloudOptions opt;
   cv::Ptr<cv::StereoBM> bm;
   cv::Mat small_left, small_right, disparity;  // reused buffers
+  cv::Mat padded_left, padded_right, padded_disparity;
 };
 
 StereoCloudBuilder::StereoCloudBuilder(const StereoRig& rig, const StereoCloudOptions& options)
@@ -73,7 +74,16 @@ Result<StereoCloud> StereoCloudBuilder::Compute(const cv::Mat& left, const cv::M
     d.small_left = left;
     d.small_right = right;
   }
-  d.bm->compute(d.small_left, d.small_right, d.disparity);  // CV_16S, 4 fractional bits
+  // StereoBM leaves the first num_disparities - 1 columns without a
+  // disparity; a textureless band of that width on the left of both images
+  // gives those columns their search range (a match can only fall in the
+  // band for a point the right camera does not see, and the band's flat
+  // zeros fail the texture test there).
+  const int pad = d.opt.num_disparities - 1;
+  cv::copyMakeBorder(d.small_left, d.padded_left, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::copyMakeBorder(d.small_right, d.padded_right, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+  d.bm->compute(d.padded_left, d.padded_right, d.padded_disparity);  // CV_16S, 4 fractional bits
+  d.disparity = d.padded_disparity.colRange(pad, d.padded_disparity.cols);
 
   StereoCloud out;
   const double fb = cam.fx * d.rig.baseline_m;  // px m at full resolution

@@ -32,9 +32,10 @@ TEST(StereoCloud, TexturedPlanePointsLieAtTheirTriangulatedDepth) {
   auto cloud = builder.Compute(left, right);
   ASSERT_TRUE(cloud.ok()) << cloud.status().message();
   const double z_true = rig.DepthAt(d_px);
-  // StereoBM leaves the leftmost num_disparities columns and the block's border
-  // unmatched; of a 376 x 240 reduced image at least half must be valid.
-  EXPECT_GT(cloud->valid_pixels, 376 * 240 / 2);
+  // Only the columns the right camera does not see (20 reduced) and the
+  // block's border stay unmatched: the padding gives StereoBM's first
+  // num_disparities columns their search range. At least 80 % are valid.
+  EXPECT_GT(cloud->valid_pixels, 376 * 240 * 8 / 10);
   ASSERT_GT(cloud->points_C.size(), 2000u);
   // A quarter reduced pixel of disparity error (StereoBM's sub-pixel step is
   // 1/16, its interpolation bias a fraction of a pixel) is 0.5 full pixels:
@@ -46,6 +47,27 @@ TEST(StereoCloud, TexturedPlanePointsLieAtTheirTriangulatedDepth) {
   }
   // Speckle and uniqueness filtering leave isolated wrong matches below 1 %.
   EXPECT_LT(off, static_cast<int>(cloud->points_C.size() / 100)) << off << " of " << cloud->points_C.size();
+}
+
+// A surface at the near end of the range (0.37 m, 120 reduced pixels of
+// disparity) is matched at its depth: none of its points lies behind it,
+// where its rays would clear the space the surface fills.
+TEST(StereoCloud, NearPlaneIsNotPlacedBehindItself) {
+  const StereoRig rig = StereoRig::Default();
+  cv::Mat left, right;
+  const int d_px = 240;
+  PlanePair(rig, d_px, &left, &right);
+  StereoCloudBuilder builder(rig, StereoCloudOptions{});
+  auto cloud = builder.Compute(left, right);
+  ASSERT_TRUE(cloud.ok()) << cloud.status().message();
+  const double z_true = rig.DepthAt(d_px);
+  ASSERT_GT(cloud->points_C.size(), 500u);
+  const double tol = z_true * z_true / (rig.camera.fx * rig.baseline_m) * 0.5;
+  int behind = 0;
+  for (const Eigen::Vector3d& p : cloud->points_C) {
+    if (p.z() > z_true + tol) ++behind;
+  }
+  EXPECT_LT(behind, static_cast<int>(cloud->points_C.size() / 100)) << behind << " of " << cloud->points_C.size();
 }
 
 TEST(StereoCloud, PlaneBeyondTheRangeGivesNoPoints) {

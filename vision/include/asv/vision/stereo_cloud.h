@@ -37,8 +37,12 @@ struct StereoCloudOptions {
   // 88.7 px m becomes 44.3 px m: a 0.25 px disparity error is 5 cm at 3 m.
   int downsample = 2;
   // Disparities searched at the reduced resolution, [0, num_disparities):
-  // a multiple of 16. 64 at downsample 2 sees down to 44.3 / 64 = 0.69 m.
-  int num_disparities = 64;
+  // a multiple of 16. It must reach min_range_m: a surface nearer than the
+  // range's end is matched at a wrong, smaller disparity, i.e. placed behind
+  // itself, and its rays clear the space it fills. 144 at downsample 2 sees
+  // down to 44.3 / 143 = 0.31 m, the nearest a surface comes to the camera
+  // (at the body's centre) in free flight.
+  int num_disparities = 144;
   int block_size = 9;          // odd, >= 5; SAD window at the reduced resolution
   int texture_threshold = 10;  // StereoBM: minimum summed prefiltered gradient
   int uniqueness_ratio = 15;   // StereoBM: best SAD this % below the second best
