@@ -416,7 +416,9 @@ void ClosedLoop::WorldStage(SimTimeNs t) {
     log_.Emit(v.t, "clearance_violation")
         .Add("object", sc_.objects[v.object].name)
         .Add("clearance", v.clearance_m)
-        .Add("required", v.required_m);
+        .Add("required", v.required_m)
+        .Add("map_obstacle_distance_m", grid_.DistanceToObstacle(world_->truth().T_W_B.translation()))
+        .Add("map_unknown_distance_m", grid_.DistanceToUnknown(world_->truth().T_W_B.translation(), 1.0));
   }
 }
 

@@ -63,7 +63,7 @@ double ClearanceSpeed(const SupervisorContext& ctx, SimTimeNs t, bool* low) {
   *low = false;
   const double md = ctx.SegmentMinDistance(t);
   if (md < 0) return std::numeric_limits<double>::infinity();
-  const double clearance = ctx.grid->DistanceToObstacle(ctx.State().T_W_B.translation()) - ctx.opt.vehicle_radius_m;
+  const double clearance = ctx.map.DistanceToObstacle(ctx.State().T_W_B.translation()) - ctx.opt.vehicle_radius_m;
   if (!(clearance < md)) return std::numeric_limits<double>::infinity();
   *low = true;
   planning::ConstraintOptions co;
@@ -195,7 +195,7 @@ class PlanToExecutor final : public MicroExecutor {
         ctx.log->Emit(t, "back_off")
             .Add("from", fmt::format("{:.2f},{:.2f},{:.2f}", from.p.x(), from.p.y(), from.p.z()))
             .Add("to", fmt::format("{:.2f},{:.2f},{:.2f}", q->x(), q->y(), q->z()))
-            .Add("clearance_m", ctx.grid->DistanceToObstacle(from.p));
+            .Add("clearance_m", ctx.map.DistanceToObstacle(from.p));
         ctx.micros.push_front(
             StraightMicro("back_off", ControlMode::kFreeFlight, *q, from.yaw_rad, ctx.opt.speed_min_mps));
         return {MicroStatus::kReplaced, {}};

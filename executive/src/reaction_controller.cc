@@ -97,7 +97,7 @@ std::optional<QueueEdit> ReactionController::OnMapUpdated(SimTimeNs t) {
   // An escape target the map now holds closer to an obstacle than the
   // planner's clearance is dropped before the vehicle gets there: the
   // monitor's clearance is smaller and would let the path end beside an object.
-  if (c.FrontIsEscapeBeforePlan() && c.grid->DistanceToObstacle(m.goal.p) < c.checker->required_clearance())
+  if (c.FrontIsEscapeBeforePlan() && c.map.DistanceToObstacle(m.goal.p) < c.checker->required_clearance())
     return DropEscape(t, "target_too_close");
   if (auto e = CheckHullClearance(t)) return e;
   // v_mean: the speed along the path now (the reference's), at least the
@@ -148,7 +148,7 @@ std::optional<QueueEdit> ReactionController::CheckHullClearance(SimTimeNs t) {
   const double md = c.SegmentMinDistance(t);
   if (md < 0) return std::nullopt;
   const Eigen::Vector3d p = c.State().T_W_B.translation();
-  const double d = c.grid->DistanceToObstacle(p);
+  const double d = c.map.DistanceToObstacle(p);
   const double clearance = d - c.opt.vehicle_radius_m;
   // Below md the trajectory slows down (micro_executors.cc); inside the
   // planner's clearance as well, the vehicle brakes, hovers and plans again

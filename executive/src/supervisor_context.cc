@@ -30,7 +30,12 @@ double WallSeconds(WallClock::time_point a, WallClock::time_point b) {
 
 SupervisorContext::SupervisorContext(const mapping::VoxelGrid* g, const Aabb& b, VehicleInterface* v, EventLog* l,
                                      const PlanSupervisorOptions& o)
-    : grid(g), bounds(b), vehicle(v), log(l), opt(o), map(g, b), cm({}, v->State().mode), prim(v, &cm, PrimitiveOptions(o)) {
+    : grid(g), bounds(b), vehicle(v), log(l), opt(o),
+      map(g, b, 0.5,
+          o.surface_distances && o.keep_out_of_unknown && g->options().initial_state == mapping::CellState::kUnknown
+              ? planning::ObstacleDistance::kCubeSurfaces
+              : planning::ObstacleDistance::kCubeCentres),
+      cm({}, v->State().mode), prim(v, &cm, PrimitiveOptions(o)) {
   planning::ValidityOptions vo;
   vo.vehicle_radius_m = o.vehicle_radius_m;
   vo.min_distance_free_flight_m = o.min_distance_m;
@@ -135,13 +140,13 @@ Result<Path> SupervisorContext::PlanPath(SimTimeNs t, const Waypoint& from, cons
 
 std::optional<Eigen::Vector3d> SupervisorContext::BackOffTarget(const Eigen::Vector3d& p) const {
   const double need = checker->required_clearance();
-  const double d = grid->DistanceToObstacle(p);
+  const double d = map.DistanceToObstacle(p);
   if (d >= need) return std::nullopt;
   const double h = grid->resolution();
   Eigen::Vector3d g;
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d e = Eigen::Vector3d::Unit(i) * h;
-    g[i] = grid->DistanceToObstacle(p + e) - grid->DistanceToObstacle(p - e);
+    g[i] = map.DistanceToObstacle(p + e) - map.DistanceToObstacle(p - e);
   }
   if (g.norm() < 1e-9) return std::nullopt;
   const double step = std::min(0.5, need - d + h);

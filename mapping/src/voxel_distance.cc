@@ -3,6 +3,7 @@
 // dynamic EDT), and the queries on it: distance to the nearest obstacle or
 // unknown cube, segment and path clearance. See voxel_grid.h for the semantics.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <limits>
@@ -123,6 +124,27 @@ double VoxelGrid::Impl::Distance(const Eigen::Vector3d& p) const {
 }
 
 double VoxelGrid::DistanceToObstacle(const Eigen::Vector3d& p_W) const { return impl_->Distance(p_W); }
+
+double VoxelGrid::DistanceToObstacleSurface(const Eigen::Vector3d& p_W) const {
+  const Impl& m = *impl_;
+  Eigen::Vector3i ci;
+  if (!m.Index(p_W, &ci)) return m.opt.max_distance_m;
+  static const std::array<Eigen::Vector3i, 7> kAround = {
+      Eigen::Vector3i(0, 0, 0),  Eigen::Vector3i(1, 0, 0),  Eigen::Vector3i(-1, 0, 0), Eigen::Vector3i(0, 1, 0),
+      Eigen::Vector3i(0, -1, 0), Eigen::Vector3i(0, 0, 1),  Eigen::Vector3i(0, 0, -1)};
+  double best = m.opt.max_distance_m;
+  for (const Eigen::Vector3i& d : kAround) {
+    const Eigen::Vector3i ni = ci + d;
+    const Brick* b = m.FindBrick(BrickOf(ni));
+    if (!b) continue;
+    const std::int8_t* c = b->site + LocalIndex(ni) * 3;
+    if (!HasSite(c)) continue;
+    const Eigen::Vector3d centre = m.Center(ni + SiteOffset(c));
+    const Eigen::Vector3d gap = ((p_W - centre).cwiseAbs().array() - 0.5 * m.res).max(0.0).matrix();
+    best = std::min(best, gap.norm());
+  }
+  return best;
+}
 
 double VoxelGrid::DistanceToUnknown(const Eigen::Vector3d& p_W, double max_m) const {
   const Impl& m = *impl_;

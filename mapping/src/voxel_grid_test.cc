@@ -348,6 +348,25 @@ TEST(VoxelGrid, DistanceToUnknownFindsTheNearestUnobservedCube) {
   EXPECT_NEAR(g.DistanceToUnknown(g.CubeCenter(Vector3i(0, 0, 0)), 0.4), 0.4, 1e-9);
 }
 
+// The surface distance measures from the query point to the obstacle cube's
+// box: never more than the centre distance, and exact on a flat wall.
+TEST(VoxelGrid, DistanceToObstacleSurfaceIsTheGapToTheNearestObstacleBox) {
+  VoxelGrid g(Opts());
+  std::vector<Vector3d> wall;
+  for (int y = -10; y <= 10; ++y)
+    for (int z = -10; z <= 10; ++z) wall.push_back(g.CubeCenter(Vector3i(10, y, z)));  // x in [1.0, 1.1)
+  g.SetStates(wall, CellState::kObstacle);
+  EXPECT_NEAR(g.DistanceToObstacleSurface(Vector3d(0.63, 0.0, 0.0)), 0.37, 1e-9);
+  EXPECT_NEAR(g.DistanceToObstacleSurface(Vector3d(1.2, 0.01, 0.02)), 0.1, 1e-9);
+  EXPECT_DOUBLE_EQ(g.DistanceToObstacleSurface(Vector3d(1.05, 0.0, 0.0)), 0.0);
+  RandomStream rng(3);
+  for (int i = 0; i < 200; ++i) {
+    const Vector3d p(rng.Uniform(-0.5, 0.95), rng.Uniform(-0.5, 0.5), rng.Uniform(-0.5, 0.5));
+    EXPECT_NEAR(g.DistanceToObstacleSurface(p), 1.0 - p.x(), 1e-9);
+    EXPECT_LE(g.DistanceToObstacleSurface(p), g.DistanceToObstacle(p) + 1e-9);
+  }
+}
+
 TEST(RasterizeScenario, ObstacleCubesAreExactlyTheCubesTouchingTheSurfaces) {
   Scenario sc;
   sc.bounds.min = Vector3d(-1, -1, -1);

@@ -58,6 +58,28 @@ TEST(VoxelGridMap, FoldsCubeStatesAndUsesTheGridDistances) {
   EXPECT_DOUBLE_EQ(map.DistanceToUnknown(V(2.55, 1.05, 1.05)), map.MaxDistance());  // beyond the look-around
 }
 
+// kCubeSurfaces measures from the query point to the obstacle cube's box:
+// half a cube less than the centres face-on, and segment checks follow it.
+TEST(VoxelGridMap, SurfaceDistancesMeasureToTheObstacleCubesBoxes) {
+  mapping::VoxelGridOptions go;
+  go.resolution_m = 0.1;
+  go.max_distance_m = 2.0;
+  mapping::VoxelGrid grid(go);
+  grid.SetState(V(1.05, 1.05, 1.05), mapping::CellState::kObstacle);
+  Aabb b;
+  b.max = V(3, 3, 3);
+  const VoxelGridMap centres(&grid, b, 0.5, ObstacleDistance::kCubeCentres);
+  const VoxelGridMap surfaces(&grid, b, 0.5, ObstacleDistance::kCubeSurfaces);
+  EXPECT_NEAR(centres.DistanceToObstacle(V(1.55, 1.05, 1.05)), 0.5, 1e-9);
+  EXPECT_NEAR(surfaces.DistanceToObstacle(V(1.55, 1.05, 1.05)), 0.45, 1e-9);
+  EXPECT_NEAR(surfaces.DistanceToObstacle(V(1.52, 1.05, 1.05)), 0.42, 1e-9);  // from the point, not its cube
+  // A segment passing 0.42 m from the box: clear of 0.40, not of 0.44 (the
+  // centres would call it clear of 0.44 as well).
+  EXPECT_TRUE(surfaces.SegmentClear(V(1.52, 0.2, 1.05), V(1.52, 2.0, 1.05), 0.40));
+  EXPECT_FALSE(surfaces.SegmentClear(V(1.52, 0.2, 1.05), V(1.52, 2.0, 1.05), 0.44));
+  EXPECT_TRUE(centres.SegmentClear(V(1.52, 0.2, 1.05), V(1.52, 2.0, 1.05), 0.44));
+}
+
 TEST(BuildScenarioMap, ChoosesTheGridForSmallScenesAndGeometryForLargeOnes) {
   Scenario sc = OneBox();
   ScenarioMapOptions wide;

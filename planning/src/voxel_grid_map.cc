@@ -2,9 +2,9 @@
 
 namespace asv::planning {
 
-VoxelGridMap::VoxelGridMap(const mapping::VoxelGrid* grid, const Aabb& bounds,
-                           double unknown_look_m)
-    : grid_(grid), bounds_(bounds), unknown_look_m_(unknown_look_m) {
+VoxelGridMap::VoxelGridMap(const mapping::VoxelGrid* grid, const Aabb& bounds, double unknown_look_m,
+                           ObstacleDistance distance)
+    : grid_(grid), bounds_(bounds), unknown_look_m_(unknown_look_m), distance_(distance) {
   ASV_CHECK(grid_ != nullptr, "VoxelGridMap needs a grid");
   Refresh();
 }

@@ -95,6 +95,12 @@ struct PlanSupervisorOptions {
   // In a map that keeps unknown space: escapes only into observed-free space,
   // the speed bound v <= sqrt(2 a d_free) and the clearance reaction.
   bool keep_out_of_unknown = true;
+  // In a map that keeps unknown space (a sensed map, whose surfaces are known
+  // to within a cube): clearances are measured from the body's centre to the
+  // obstacle cubes' boxes (planning::ObstacleDistance::kCubeSurfaces), a lower
+  // bound on the distance to the surfaces they hold, so the bounding sphere
+  // keeps the hull off them; false: to their centres, as on an exact map.
+  bool surface_distances = true;
   double pose_recover_dwell_s = 1.0;
   std::uint64_t seed = 1;
   Status Validate() const;

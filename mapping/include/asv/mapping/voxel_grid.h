@@ -161,6 +161,12 @@ class VoxelGrid {
   // Metres from the centre of p_W's cube to the centre of the nearest obstacle
   // cube; 0 inside an obstacle; saturates at max_distance_m.
   double DistanceToObstacle(const Eigen::Vector3d& p_W) const;
+  // Metres from p_W itself to the nearest point of an obstacle cube (the cube's
+  // box, not its centre: a lower bound on the distance to any surface the cube
+  // holds); 0 inside one; saturates at max_distance_m. The candidates are the
+  // distance field's nearest obstacle cubes of p_W's cube and its six face
+  // neighbours. O(1): seven lookups.
+  double DistanceToObstacleSurface(const Eigen::Vector3d& p_W) const;
   // Metres (centre to centre) to the nearest cube whose state is kUnknown (with
   // initial_state kUnknown: also never-observed space); max_m when none within max_m.
   // Cost grows with (max_m / resolution)^3: for short look-arounds.
