@@ -235,7 +235,7 @@ void PlanSupervisor::Cancel(SimTimeNs t, const std::string& why) {
   d.ctx.hold_pose = d.ctx.Pose();
   d.ctx.RestAt(d.ctx.hold_pose);
   d.ctx.have_ref = true;
-  if (s.mode != ControlMode::kLanded && s.mode != ControlMode::kDocked) d.ctx.SwitchMode(t, ControlMode::kHover);
+  if (s.mode != ControlMode::kLanded && s.mode != ControlMode::kDocked) d.ctx.RequestMode(t, ControlMode::kHover);
 }
 
 void PlanSupervisor::SetTeleop(SimTimeNs t, bool on) {
@@ -243,7 +243,7 @@ void PlanSupervisor::SetTeleop(SimTimeNs t, bool on) {
   if (d.teleop == on) return;
   d.teleop = on;
   d.teleop_v.setZero();
-  d.ctx.SwitchMode(t, on ? ControlMode::kTeleop : ControlMode::kHover);
+  d.ctx.RequestMode(t, on ? ControlMode::kTeleop : ControlMode::kHover);
   if (on) {
     d.reactions.StartTeleop(t);
   } else {

@@ -283,7 +283,7 @@ void ReactionController::OnPoseDegraded(SimTimeNs t, bool teleop) {
   const double v = c.have_ref ? c.last_ref.v_W.norm() : c.State().v_W.norm();
   const bool moving = v > 1e-3;
   brake_end_ = moving ? t + SecondsToNs(BrakeTime(v)) : t;
-  if (moving) c.SwitchMode(t, ControlMode::kBrake);
+  if (moving) c.RequestMode(t, ControlMode::kBrake);
   c.log->Emit(t, "pose_degraded")
       .Add("reaction", std::string(moving ? "brake_and_hover" : "hover"))
       .Add("speed_mps", v)
@@ -297,7 +297,7 @@ void ReactionController::StepPoseHold(SimTimeNs t) {
   if (!hovering_ && t >= brake_end_) {
     // Hover where the vehicle stopped (the estimate it was last given).
     c.hold_pose = c.Pose();
-    c.SwitchMode(t, ControlMode::kHover);
+    c.RequestMode(t, ControlMode::kHover);
     hovering_ = true;
   }
   c.SendHold(0.0);
@@ -313,7 +313,7 @@ void ReactionController::OnPoseRecovered(SimTimeNs t, bool has_action) {
   c.hold_pose = c.Pose();
   c.RestAt(c.hold_pose);
   c.have_ref = true;
-  c.SwitchMode(t, ControlMode::kHover);
+  c.RequestMode(t, ControlMode::kHover);
   std::string reaction = "hover";
   if (has_action && !c.micros.empty() && c.micro_started) {
     MicroSpec& m = c.micros.front();

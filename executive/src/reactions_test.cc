@@ -65,7 +65,7 @@ struct Flight {
          PlanSupervisorOptions o = {})
       : vehicle(start), grid(GridOptions(keeps_unknown)) {
     o.seed = 5;
-    vehicle.SetMode(ControlMode::kHover);
+    EXPECT_TRUE(vehicle.SetMode(ControlMode::kHover).ok());
     ps = std::make_unique<PlanSupervisor>(&grid, kBounds, &vehicle, &log, o);
     action.id = 1;
     action.kind = MacroKind::kMoveTo;

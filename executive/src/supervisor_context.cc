@@ -63,6 +63,10 @@ Status SupervisorContext::SwitchMode(SimTimeNs t, ControlMode m) {
   return st;
 }
 
+void SupervisorContext::RequestMode(SimTimeNs t, ControlMode m) {
+  (void)SwitchMode(t, m);  // the refusal is in the event log; nothing else to do (see the header)
+}
+
 void SupervisorContext::LogModeChange(SimTimeNs t, ControlMode before) {
   const ControlMode now = State().mode;
   if (now == before) return;

@@ -94,6 +94,10 @@ struct SupervisorContext {
   Waypoint RefPose() const;
   // Switches the vehicle's controller mode (logged when it changes).
   Status SwitchMode(SimTimeNs t, ControlMode m);
+  // A best-effort switch (brake, hover, teleop, made by a reaction, not asked for
+  // by a micro-action): a refusal is logged by SwitchMode (mode_switch, ok =
+  // false), the vehicle keeps its mode and the caller carries on.
+  void RequestMode(SimTimeNs t, ControlMode m);
   // Logs a mode switch made by the primitive supervisor.
   void LogModeChange(SimTimeNs t, ControlMode before);
   // Sends a reference at rest at hold_pose with the normal force `force_N`.
