@@ -56,14 +56,17 @@ bool CubeTouchesSurface(const Shape& shape, const Eigen::Vector3d& c, double res
   return false;
 }
 
-Status RasterizeScenario(const Scenario& scenario, const RasterizeOptions& options, VoxelGrid* grid) {
-  if (grid == nullptr) return Status::InvalidInput("RasterizeScenario: no grid");
-  if (!std::isfinite(options.horizon_m) || !options.horizon_center_W.allFinite()) {
+Status RasterizeOptions::Validate() const {
+  if (!std::isfinite(horizon_m) || !horizon_center_W.allFinite()) {
     return Status::InvalidInput("RasterizeScenario: horizon must be finite");
   }
-  if (options.clip_min.hasNaN() || options.clip_max.hasNaN()) {
-    return Status::InvalidInput("RasterizeScenario: clip box has NaN corners");
-  }
+  if (clip_min.hasNaN() || clip_max.hasNaN()) return Status::InvalidInput("RasterizeScenario: clip box has NaN corners");
+  return Status::Ok();
+}
+
+Status RasterizeScenario(const Scenario& scenario, const RasterizeOptions& options, VoxelGrid* grid) {
+  if (grid == nullptr) return Status::InvalidInput("RasterizeScenario: no grid");
+  ASV_RETURN_IF_ERROR(options.Validate());
   const double res = grid->resolution();
   auto for_cubes_in = [&](const Aabb& box, auto&& f) {
     Aabb b = box;

@@ -414,5 +414,14 @@ TEST(RasterizeScenario, ClipBoxBoundsTheWrittenCubes) {
   EXPECT_FALSE(RasterizeScenario(sc, ro, &g).ok());
 }
 
+TEST(RasterizeOptions, ValidateRejectsANonFiniteHorizon) {
+  RasterizeOptions ro;
+  EXPECT_TRUE(ro.Validate().ok());
+  ro.horizon_m = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(ro.Validate().code(), StatusCode::kInvalidInput);
+  VoxelGrid g(Opts());
+  EXPECT_EQ(RasterizeScenario(Scenario{}, ro, &g).code(), StatusCode::kInvalidInput);
+}
+
 }  // namespace
 }  // namespace asv::mapping

@@ -42,12 +42,16 @@ Status VehicleParams::Validate() const {
   return Status::Ok();
 }
 
+Status DisturbanceOptions::Validate() const {
+  if (!(wind_sigma_N >= 0) || !(wind_tau_s > 0) || !(position_noise_m >= 0) || !(velocity_noise_mps >= 0))
+    return Status::InvalidInput("sim: disturbance parameters must be >= 0");
+  return Status::Ok();
+}
+
 Status SimOptions::Validate() const {
   ASV_RETURN_IF_ERROR(vehicle.Validate());
   if (step_ns <= 0 || step_ns > 10'000'000) return Status::InvalidInput("sim: step must be in (0, 10] ms");
-  if (disturbances.wind_sigma_N < 0 || !(disturbances.wind_tau_s > 0) || disturbances.position_noise_m < 0 ||
-      disturbances.velocity_noise_mps < 0)
-    return Status::InvalidInput("sim: disturbance parameters must be >= 0");
+  ASV_RETURN_IF_ERROR(disturbances.Validate());
   if (!(gains.max_acc_mps2 > 0) || !(gains.brake_decel_mps2 > 0))
     return Status::InvalidInput("sim: controller acceleration limits must be > 0");
   return Status::Ok();

@@ -219,11 +219,13 @@ struct RasterizeOptions {
   // by the grid's max_distance_m (the obstacles that can be nearest to a point inside).
   Eigen::Vector3d clip_min = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
   Eigen::Vector3d clip_max = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  // InvalidInput for a non-finite horizon or centre, or a clip box with NaN corners.
+  Status Validate() const;
 };
 
 // Fills the grid from exact scene geometry (core/scenario.h): kObstacle for every
 // cube touching a surface of an object (box, cylinder, plane), kFree elsewhere
-// (see mark_free).
+// (see mark_free). InvalidInput when options.Validate() fails or grid is null.
 Status RasterizeScenario(const Scenario& scenario, const RasterizeOptions& options, VoxelGrid* grid);
 
 }  // namespace asv::mapping

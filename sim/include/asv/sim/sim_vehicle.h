@@ -72,6 +72,8 @@ struct DisturbanceOptions {
   double position_noise_m = 0.0;    // std of the reported position per axis
   double velocity_noise_mps = 0.0;  // std of the reported velocity per axis
   std::uint64_t seed = 1;
+  // InvalidInput for a negative std or a non-positive correlation time.
+  Status Validate() const;
 };
 
 struct SimOptions {
