@@ -36,8 +36,8 @@ ClosedLoopResult RunVision(const fs::path& out) {
   EXPECT_TRUE(sc.ok()) << sc.status().message();
   o.scenario = *sc;
   o.seed = 2;
-  o.perception = "vision";
-  o.pose = "vo";
+  o.perception = PerceptionMode::kVision;
+  o.pose = PoseMode::kVo;
   o.out_dir = out;
   o.print = false;
   // 3 s (45 camera frames, a few seconds of wall clock): the turn to face the

@@ -154,7 +154,7 @@ mapping::VoxelGridOptions MapOptions(const ClosedLoopOptions& o) {
   // floor (the plant) costs its halo above the ground only.
   gopt.distance_clip_min = sc.bounds.min;
   gopt.distance_clip_max = sc.bounds.max;
-  if (o.perception == "vision" && o.unknown_space) gopt.initial_state = mapping::CellState::kUnknown;
+  if (o.perception == PerceptionMode::kVision && o.unknown_space) gopt.initial_state = mapping::CellState::kUnknown;
   return gopt;
 }
 
@@ -436,7 +436,8 @@ Result<ClosedLoopResult> ClosedLoop::Run() {
   }
   const double max_t = TimeLimitS(o_);
   const SimTimeNs t_end = SecondsToNs(max_t);
-  Print(fmt::format("asv run: {} seed {} perception {} pose {}", sc_.name, o_.seed, o_.perception, o_.pose));
+  Print(fmt::format("asv run: {} seed {} perception {} pose {}", sc_.name, o_.seed, PerceptionModeName(o_.perception),
+                    PoseModeName(o_.pose)));
 
   SimTimeNs t = 0;
   for (; t <= t_end; t += kControlStepNs) {
@@ -464,8 +465,8 @@ Result<ClosedLoopResult> ClosedLoop::Finish(SimTimeNs t, SimTimeNs t_end) {
   RunRecord rec;
   rec.scenario = sc_.name;
   rec.seed = o_.seed;
-  rec.perception = o_.perception;
-  rec.pose = o_.pose;
+  rec.perception = PerceptionModeName(o_.perception);
+  rec.pose = PoseModeName(o_.pose);
   const double wall_s = Seconds(wall0_, Clock::now());
   const VehicleState final_state = world_->truth();
   rec.te_s = NsToSeconds(std::min(t, t_end));
@@ -489,7 +490,7 @@ Result<ClosedLoopResult> ClosedLoop::Finish(SimTimeNs t, SimTimeNs t_end) {
   }
   rec.inspection = sc_.mission.task == TaskKind::kVisualInspect || sc_.mission.task == TaskKind::kPhysicalInspect ||
                    sc_.mission.task == TaskKind::kInspect;
-  rec.vision = o_.perception == "vision";
+  rec.vision = o_.perception == PerceptionMode::kVision;
   rec.vo_ms = vo_ms_;
   rec.vo_failures = vo_failures_;
   rec.pose_status_counts = pose_status_counts_;
@@ -532,12 +533,8 @@ Result<ClosedLoopResult> ClosedLoop::Finish(SimTimeNs t, SimTimeNs t_end) {
 }  // namespace
 
 Status ClosedLoopOptions::Validate() const {
-  if (perception != "oracle" && perception != "vision") {
-    return Status::InvalidInput("--perception must be vision or oracle, got '" + perception + "'");
-  }
-  if (pose != "vo" && pose != "mocap") return Status::InvalidInput("--pose must be vo or mocap, got '" + pose + "'");
   if (!(clearance_cap_m >= 0 && clearance_cap_m < 10)) return Status::InvalidInput("clearance cap must be in [0, 10) m");
-  if (pose == "vo" && perception != "vision") {
+  if (pose == PoseMode::kVo && perception != PerceptionMode::kVision) {
     return Status::InvalidInput("--pose vo needs --perception vision (VO runs on the rendered images)");
   }
   if (out_dir.empty()) return Status::InvalidInput("no output folder");

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -26,11 +27,26 @@
 
 namespace asv::app {
 
+// Where the map's geometry comes from: the oracle (exact scene geometry revealed
+// within the visibility horizon, sim/oracle_perception.h) or vision (the
+// rendered stereo rig's VO inliers and stereo cloud).
+enum class PerceptionMode { kOracle, kVision };
+// Where the executive's pose comes from: motion capture (the true pose with
+// noise) or the VO pose source (vision/pose_source.h).
+enum class PoseMode { kMocap, kVo };
+
+// The flag and report.json spellings: "oracle" / "vision", "mocap" / "vo".
+std::string_view PerceptionModeName(PerceptionMode m);
+std::string_view PoseModeName(PoseMode m);
+// InvalidInput naming the flag for another spelling.
+Result<PerceptionMode> ParsePerceptionMode(std::string_view text);
+Result<PoseMode> ParsePoseMode(std::string_view text);
+
 struct ClosedLoopOptions {
   Scenario scenario;
   std::uint64_t seed = 1;
-  std::string perception = "oracle";  // "oracle" or "vision"
-  std::string pose = "mocap";         // "mocap" or "vo"
+  PerceptionMode perception = PerceptionMode::kOracle;
+  PoseMode pose = PoseMode::kMocap;  // kVo needs kVision
   std::vector<executive::UserCommand> commands;
   bool interactive = false;  // read commands from stdin; paces the loop to real time
   std::filesystem::path out_dir;

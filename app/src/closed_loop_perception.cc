@@ -67,7 +67,7 @@ Result<std::unique_ptr<PerceptionStage>> PerceptionStage::Create(const ClosedLoo
   const Scenario& sc = o.scenario;
   std::unique_ptr<PerceptionStage> st(new PerceptionStage(o, grid));
   Impl& m = *st->impl_;
-  const bool vision = o.perception == "vision";
+  const bool vision = o.perception == PerceptionMode::kVision;
   if (!vision) {
     sim::OraclePerceptionOptions oopt;
     oopt.resolution_m = grid->options().resolution_m;
@@ -88,7 +88,7 @@ Result<std::unique_ptr<PerceptionStage>> PerceptionStage::Create(const ClosedLoo
   vo.use_imu = o.imu;
   vision::MocapPoseSourceOptions mo;
   mo.seed = DeriveSeed(o.seed, "mocap");
-  auto ps = vision::MakePoseSource(o.pose, m.rig, vo, mo);
+  auto ps = vision::MakePoseSource(PoseModeName(o.pose), m.rig, vo, mo);
   if (!ps.ok()) return ps.status();
   m.pose_source = std::move(*ps);
   return st;
@@ -100,7 +100,7 @@ Result<PerceptionFrame> PerceptionStage::Frame(SimTimeNs t, const Transform& T_W
   in.t_ns = t;
   in.T_W_B_true = T_W_B_true;
   in.imu = std::move(imu);
-  if (options_.perception == "vision") return VisionFrame(std::move(in), odometer, black, capture);
+  if (options_.perception == PerceptionMode::kVision) return VisionFrame(std::move(in), odometer, black, capture);
   return OracleFrame(std::move(in), capture);
 }
 

@@ -62,8 +62,16 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     ClosedLoopOptions o;
     o.scenario = *sc;
     o.seed = args->seed;
-    o.perception = args->perception;
-    o.pose = !args->pose.empty() ? args->pose : (args->perception == "oracle" ? "mocap" : "vo");
+    auto perception = ParsePerceptionMode(args->perception);
+    if (!perception.ok()) return ReportStatus("run", perception.status());
+    o.perception = *perception;
+    if (args->pose.empty()) {
+      o.pose = o.perception == PerceptionMode::kOracle ? PoseMode::kMocap : PoseMode::kVo;
+    } else {
+      auto pose = ParsePoseMode(args->pose);
+      if (!pose.ok()) return ReportStatus("run", pose.status());
+      o.pose = *pose;
+    }
     o.interactive = args->interactive;
     o.max_sim_time_s = args->max_time_s;
     o.print = !args->quiet;
