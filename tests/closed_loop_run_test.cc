@@ -71,7 +71,7 @@ ClosedLoopResult RunMission(const std::string& scenario, std::uint64_t seed, con
 TEST(ClosedLoopRun, DefaultMissionInspectsTheTargetWithoutCollision) {
   const fs::path out = TestDir("default");
   ClosedLoopResult r = RunMission("indoor-test1", 1, out);
-  EXPECT_TRUE(r.success) << r.status;
+  EXPECT_EQ(r.status, MissionStatus::kSucceeded) << r.message;
   nlohmann::json rep = ReadJson(out / "report.json");
   EXPECT_EQ(rep["collisions"], 0);
   // The plan supervisor accepts the goal within its 0.15 m tolerance; the
@@ -109,7 +109,7 @@ TEST(ClosedLoopRun, MixedInitiativeSuspendResumeTeleopEndsWithTheMissionDone) {
   ClosedLoopResult r = RunMission("indoor-test1", 1, out,
                            "5 suspend\n8 resume\n12 teleop on\n12.5 teleop vel 0.1 0 0 0\n"
                            "14 teleop vel 0 0.1 0 0\n15.5 teleop vel 0 0 0 0\n16 teleop off\n");
-  EXPECT_TRUE(r.success) << r.status;
+  EXPECT_EQ(r.status, MissionStatus::kSucceeded) << r.message;
   auto ev = ReadEvents(out / "events.jsonl");
   EXPECT_EQ(CountType(ev, "suspended"), 1);
   EXPECT_EQ(CountType(ev, "resumed"), 1);
@@ -134,7 +134,7 @@ TEST_P(ClosedLoopPopup, ReactsByTimeToCollisionWithoutCollision) {
   const PopupCase c = GetParam();
   const fs::path out = TestDir(c.scenario);
   ClosedLoopResult r = RunMission(c.scenario, 1, out);
-  EXPECT_TRUE(r.success) << r.status;
+  EXPECT_EQ(r.status, MissionStatus::kSucceeded) << r.message;
   nlohmann::json rep = ReadJson(out / "report.json");
   EXPECT_EQ(rep["collisions"], 0);
   auto ev = ReadEvents(out / "events.jsonl");
@@ -168,8 +168,8 @@ TEST(ClosedLoopRun, TargetInsideAnObstacleFailsWithAClearStatusAndAReport) {
   o.max_sim_time_s = 60;
   auto r = RunClosedLoop(o);
   ASSERT_TRUE(r.ok());
-  EXPECT_FALSE(r->success);
-  EXPECT_NE(r->status.find("inside object 'crate_a'"), std::string::npos) << r->status;
+  EXPECT_EQ(r->status, MissionStatus::kFailed);
+  EXPECT_NE(r->message.find("inside object 'crate_a'"), std::string::npos) << r->message;
   nlohmann::json rep = ReadJson(o.out_dir / "report.json");
   EXPECT_EQ(rep["success"], false);
   fs::remove_all(o.out_dir);

@@ -119,7 +119,7 @@ void ExpectDroppedAndReached(const EscapeRun& r, const std::string& why) {
   ASSERT_TRUE(r.escaped) << "the wall should have been met with an escape";
   EXPECT_EQ(r.dropped, why);
   ASSERT_TRUE(r.result.has_value());
-  EXPECT_TRUE(r.result->success) << r.result->message;
+  EXPECT_EQ(r.result->status, executive::MacroStatus::kSucceeded) << r.result->message;
   EXPECT_LT(r.end_error_m, 0.15);
 }
 

@@ -73,7 +73,7 @@ TEST(PlanSupervisorPoseDegraded, BrakesAndHoversWhileDegradedThenReplansAndReach
   EXPECT_EQ(CountEvents(log, "pose_degraded", "brake_and_hover"), 1);
   EXPECT_EQ(CountEvents(log, "pose_recovered", "replan"), 1);
   ASSERT_TRUE(result.has_value());
-  EXPECT_TRUE(result->success) << result->message;
+  EXPECT_EQ(result->status, executive::MacroStatus::kSucceeded) << result->message;
   // Reached the goal within the supervisor's goal tolerance (0.15 m).
   EXPECT_LT((vehicle.TrueState().T_W_B.translation() - a.args.pose.p).norm(), 0.15);
   EXPECT_GE(ps.stats().n_brake, 1);

@@ -370,10 +370,11 @@ void ClosedLoop::ExecutiveStage(SimTimeNs t) {
                       executive::MacroName(d.start->kind), executive::GoalName(d.start->goal), d.start->method, plan));
   }
   if (auto r = ps_->Step(t)) {
-    tp_->ReportResult(t, r->action_id, r->success, r->message);
-    log_.Emit(t, "macro_end").Add("action_id", std::int64_t{r->action_id}).Add("success", r->success).Add("message", r->message);
-    Print(fmt::format("[{:7.2f} s] end   action {} {}{}", NsToSeconds(t), r->action_id, r->success ? "ok" : "FAILED: ",
-                      r->success ? "" : r->message));
+    const bool ok = r->status == executive::MacroStatus::kSucceeded;
+    tp_->ReportResult(t, r->action_id, ok, r->message);
+    log_.Emit(t, "macro_end").Add("action_id", std::int64_t{r->action_id}).Add("success", ok).Add("message", r->message);
+    Print(fmt::format("[{:7.2f} s] end   action {} {}{}", NsToSeconds(t), r->action_id, ok ? "ok" : "FAILED: ",
+                      ok ? "" : r->message));
   }
   PrintEvents(n_events);
 }
@@ -521,8 +522,8 @@ Result<ClosedLoopResult> ClosedLoop::Finish(SimTimeNs t, SimTimeNs t_end) {
   ASV_RETURN_IF_ERROR(staged_.Commit());
   if (o_.print) PrintSummary(rec, o_.out_dir);
   ClosedLoopResult res;
-  res.success = rec.success;
-  res.status = rec.status;
+  res.status = rec.success ? MissionStatus::kSucceeded : MissionStatus::kFailed;
+  res.message = rec.status;
   res.te_s = rec.te_s;
   res.realtime_factor = rec.te_s / std::max(1e-9, wall_s);
   res.out_dir = o_.out_dir;

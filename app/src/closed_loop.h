@@ -84,9 +84,13 @@ struct CapturedFrame {
   cv::Mat left;      // CV_8UC1, the rig's left camera
 };
 
+// The mission's outcome: kSucceeded when the goal was achieved without a
+// collision (report.json's `success`).
+enum class MissionStatus { kSucceeded, kFailed };
+
 struct ClosedLoopResult {
-  bool success = false;
-  std::string status;  // "success" or why not
+  MissionStatus status = MissionStatus::kFailed;
+  std::string message;  // "success" or why not (report.json's `status`)
   double te_s = 0.0;
   double realtime_factor = 0.0;
   std::filesystem::path out_dir;
@@ -94,7 +98,7 @@ struct ClosedLoopResult {
 };
 
 // Runs the mission. Bad options are InvalidInput (exit 2, nothing written); a
-// mission that fails returns ok with success = false (the report is written).
+// mission that fails returns ok with status kFailed (the report is written).
 Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& options);
 
 // The VO pose source's options of a vision run (`--pose vo`) in scenario sc

@@ -97,8 +97,8 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     }
     auto r = RunClosedLoop(o);
     if (!r.ok()) return ReportStatus("run", r.status());
-    if (!r->success) {
-      std::fprintf(stderr, "asv run: mission failed: %s (report in %s)\n", r->status.c_str(), r->out_dir.c_str());
+    if (r->status != MissionStatus::kSucceeded) {
+      std::fprintf(stderr, "asv run: mission failed: %s (report in %s)\n", r->message.c_str(), r->out_dir.c_str());
       return 1;
     }
     return 0;

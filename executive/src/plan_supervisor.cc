@@ -78,7 +78,6 @@ struct PlanSupervisor::Impl {
     MacroResult r;
     r.action_id = action->id;
     r.status = ok ? MacroStatus::kSucceeded : MacroStatus::kFailed;
-    r.success = ok;
     r.message = msg;
     pending_result = r;
     ctx.micros.clear();

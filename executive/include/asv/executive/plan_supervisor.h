@@ -110,8 +110,7 @@ const char* MacroStatusName(MacroStatus s);
 struct MacroResult {
   int action_id = 0;
   MacroStatus status = MacroStatus::kFailed;
-  bool success = false;  // status == kSucceeded
-  std::string message;
+  std::string message;  // "done", or which micro-action failed and why
 };
 
 // Figures of one run (names as in the paper and report.json).
