@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <ostream>
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
@@ -22,6 +23,8 @@ struct Pair {
   double scale;
   double max_disparity_px;  // search range: the scene's largest true disparity + 10 %
 };
+// gtest prints the parameter beside the test name (and ctest's name): the pair's name.
+void PrintTo(const Pair& p, std::ostream* os) { *os << p.name; }
 
 // KITTI: no mask file; disp_occ itself marks the pixels with truth (0 = none).
 const Pair kPairs[] = {
@@ -84,6 +87,7 @@ struct Published {
   std::string scene;
   double scale, nonocc, all, disc;
 };
+void PrintTo(const Published& p, std::ostream* os) { *os << p.scene; }
 class MiddleburyEvaluator : public ::testing::TestWithParam<Published> {};
 
 TEST_P(MiddleburyEvaluator, ReproducesThePublishedAlg117Numbers) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
 #include <vector>
 
 #include "asv/vision/features.h"
@@ -39,7 +41,9 @@ TEST_P(StereoMatchOnPlane, RecoversTheDisparityOfAShiftedTexture) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Shifts, StereoMatchOnPlane, ::testing::Values(9.0, 9.5, 23.25));
+// Named by the shift in hundredths of a pixel (Shifts/StereoMatchOnPlane.*/d950).
+INSTANTIATE_TEST_SUITE_P(Shifts, StereoMatchOnPlane, ::testing::Values(9.0, 9.5, 23.25),
+                         [](const auto& info) { return "d" + std::to_string(std::lround(info.param * 100.0)); });
 
 TEST(StereoMatch, FindsNothingOutsideTheDisparityRange) {
   const cv::Mat left = testing::RandomTexture(320, 240, 11);
