@@ -49,3 +49,8 @@ add_subdirectory(app)
 if(ASV_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
   add_subdirectory(tests)
 endif()
+if(ASV_BUILD_TESTS)
+  # File and function size limits of the module sources (scripts/check-sizes.sh).
+  add_test(NAME CheckSizes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check-sizes.sh ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(CheckSizes PROPERTIES LABELS unit TIMEOUT ${ASV_TIMEOUT_UNIT})
+endif()

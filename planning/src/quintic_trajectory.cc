@@ -144,6 +144,39 @@ void FitSegment(const Boundary& b0, const Boundary& b1, double ms, const Traject
   }
 }
 
+// Knots: (start,) waypoints; yaws unwrapped the shortest way; per-segment max
+// speed MS[i] of the segment from knot i. Consecutive duplicates (position and
+// yaw within 1e-9) are merged, keeping the lower segment speed.
+struct KnotList {
+  std::vector<Eigen::Vector3d> P;
+  std::vector<double> Y, MS;
+};
+
+KnotList MakeKnots(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& yaws_rad,
+                const std::vector<double>& segment_max_speed_mps, const TrajectoryOptions& options,
+                const std::optional<TrajectoryStart>& start) {
+  KnotList k;
+  k.P.reserve(points.size() + 1);
+  k.Y.reserve(points.size() + 1);
+  k.MS.reserve(points.size() + 1);
+  const double yaw0 = start ? start->yaw_rad : (yaws_rad.empty() ? 0.0 : yaws_rad[0]);
+  k.P.push_back(start ? start->p_W : points[0]);
+  k.Y.push_back(yaw0);
+  const size_t first = start ? 0 : 1;
+  for (size_t i = first; i < points.size(); ++i) {
+    const double yaw_i = yaws_rad.empty() ? yaw0 : k.Y.back() + WrapAngle(yaws_rad[i] - k.Y.back());
+    const double ms = segment_max_speed_mps.empty() ? options.max_speed_mps : segment_max_speed_mps[i - first];
+    if ((points[i] - k.P.back()).norm() < 1e-9 && std::abs(yaw_i - k.Y.back()) < 1e-9) {
+      if (!k.MS.empty()) k.MS.back() = std::min(k.MS.back(), ms);
+      continue;  // duplicate
+    }
+    k.P.push_back(points[i]);
+    k.Y.push_back(yaw_i);
+    k.MS.push_back(ms);
+  }
+  return k;
+}
+
 }  // namespace
 
 Result<QuinticTrajectory> QuinticTrajectory::Build(const std::vector<Eigen::Vector3d>& points,
@@ -154,27 +187,10 @@ Result<QuinticTrajectory> QuinticTrajectory::Build(const std::vector<Eigen::Vect
   ASV_RETURN_IF_ERROR(options.Validate());
   ASV_RETURN_IF_ERROR(CheckBuildInputs(points, yaws_rad, segment_max_speed_mps, start));
 
-  // Knots: (start,) waypoints; yaws unwrapped the shortest way; per-segment ms.
-  std::vector<Eigen::Vector3d> P;
-  std::vector<double> Y, MS;
-  P.reserve(points.size() + 1);
-  Y.reserve(points.size() + 1);
-  MS.reserve(points.size() + 1);
-  const double yaw0 = start ? start->yaw_rad : (yaws_rad.empty() ? 0.0 : yaws_rad[0]);
-  P.push_back(start ? start->p_W : points[0]);
-  Y.push_back(yaw0);
-  const size_t first = start ? 0 : 1;
-  for (size_t i = first; i < points.size(); ++i) {
-    const double yaw_i = yaws_rad.empty() ? yaw0 : Y.back() + WrapAngle(yaws_rad[i] - Y.back());
-    const double ms = segment_max_speed_mps.empty() ? options.max_speed_mps : segment_max_speed_mps[i - first];
-    if ((points[i] - P.back()).norm() < 1e-9 && std::abs(yaw_i - Y.back()) < 1e-9) {
-      if (!MS.empty()) MS.back() = std::min(MS.back(), ms);
-      continue;  // duplicate
-    }
-    P.push_back(points[i]);
-    Y.push_back(yaw_i);
-    MS.push_back(ms);
-  }
+  KnotList knots = MakeKnots(points, yaws_rad, segment_max_speed_mps, options, start);
+  std::vector<Eigen::Vector3d>& P = knots.P;
+  std::vector<double>& Y = knots.Y;
+  std::vector<double>& MS = knots.MS;
   QuinticTrajectory traj;
   traj.knots_ = P;
   const size_t ns = P.size() - 1;
