@@ -19,14 +19,12 @@ namespace asv::datasets {
 
 namespace fs = std::filesystem;
 using internal::LineError;
+using internal::Num;
 using internal::ParseDoubles;
 using internal::SplitFields;
 using internal::SplitLines;
 
 namespace {
-
-// Shortest text that reads back as the same double (fmt's default).
-std::string Num(double v) { return fmt::format("{}", v); }
 
 std::string JoinNums(const double* v, int n) {
   std::string s;
@@ -35,11 +33,7 @@ std::string JoinNums(const double* v, int n) {
 }
 
 std::string CameraYaml(const CameraCalibration& cam) {
-  const Eigen::Matrix4d M = cam.T_B_S.matrix();
-  std::string data;
-  for (int r = 0; r < 4; ++r) {
-    data += (r ? ",\n         " : "") + JoinNums(std::vector<double>{M(r, 0), M(r, 1), M(r, 2), M(r, 3)}.data(), 4);
-  }
+  const std::string data = internal::TbsData(cam.T_B_S);
   const double intr[4] = {cam.camera.fx, cam.camera.fy, cam.camera.cx, cam.camera.cy};
   return fmt::format(
       "%YAML:1.0\n"
@@ -295,10 +289,14 @@ Result<Transform> ReadTbs(const fs::path& file, const YAML::Node& root) {
   return T;
 }
 
-Result<std::string> ReadText(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return Status::NotFound(fmt::format("{}: file not found", path.string()));
-  return ReadFile(path);
+std::string TbsData(const Transform& T_B_S) {
+  const Eigen::Matrix4d M = T_B_S.matrix();
+  std::string data;
+  for (int r = 0; r < 4; ++r) {
+    data += fmt::format("{}{}, {}, {}, {}", r ? ",\n         " : "", Num(M(r, 0)), Num(M(r, 1)), Num(M(r, 2)),
+                        Num(M(r, 3)));
+  }
+  return data;
 }
 
 struct StampedName {

@@ -14,6 +14,7 @@
 namespace asv::datasets {
 
 namespace fs = std::filesystem;
+using internal::Num;
 
 namespace {
 
@@ -121,7 +122,6 @@ Result<std::vector<ImuSample>> ReadImuCsv(const fs::path& csv) {
   return out;
 }
 
-std::string Num(double v) { return fmt::format("{}", v); }
 
 }  // namespace
 
@@ -156,12 +156,7 @@ Status WriteEurocImu(const fs::path& dir, const std::vector<ImuSample>& samples_
     csv += fmt::format("{},{},{},{},{},{},{}\n", s.t, Num(s.gyro_B.x()), Num(s.gyro_B.y()), Num(s.gyro_B.z()),
                        Num(s.accel_B.x()), Num(s.accel_B.y()), Num(s.accel_B.z()));
   }
-  const Eigen::Matrix4d M = T_B_S.matrix();
-  std::string data;
-  for (int r = 0; r < 4; ++r) {
-    data += fmt::format("{}{}, {}, {}, {}", r ? ",\n         " : "", Num(M(r, 0)), Num(M(r, 1)), Num(M(r, 2)),
-                        Num(M(r, 3)));
-  }
+  const std::string data = internal::TbsData(T_B_S);
   const std::string yaml = fmt::format(
       "#Default imu sensor yaml file\n"
       "sensor_type: imu\n"

@@ -19,7 +19,8 @@ Status ReadScalar(const std::filesystem::path& file, const YAML::Node& parent, c
                   std::string* out);
 // T_BS (rows: 4, cols: 4, data: 16 numbers row-major), checked rigid.
 Result<Transform> ReadTbs(const std::filesystem::path& file, const YAML::Node& root);
-// The whole file; NotFound when it is not a regular file.
-Result<std::string> ReadText(const std::filesystem::path& path);
+// The `data:` list of a T_BS block: 16 numbers row-major, one matrix row a line
+// (continuation lines indented to the list's opening bracket).
+std::string TbsData(const Transform& T_B_S);
 
 }  // namespace asv::datasets::internal

@@ -2,8 +2,11 @@
 
 #include <charconv>
 #include <cmath>
+#include <system_error>
 
 #include <fmt/format.h>
+
+#include "asv/core/io.h"
 
 namespace asv::datasets::internal {
 
@@ -85,6 +88,16 @@ Status ParseDoubles(const std::filesystem::path& file, int line,
     }
   }
   return Status::Ok();
+}
+
+std::string Num(double v) { return fmt::format("{}", v); }
+
+Result<std::string> ReadText(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return Status::NotFound(fmt::format("{}: file not found", path.string()));
+  }
+  return ReadFile(path);
 }
 
 }  // namespace asv::datasets::internal

@@ -35,4 +35,10 @@ Status LineError(const std::filesystem::path& file, int line, const std::string&
 Status ParseDoubles(const std::filesystem::path& file, int line,
                     const std::vector<std::string_view>& fields, std::vector<double>* out);
 
+// The shortest text that reads back as the same double (the writers' number format).
+std::string Num(double v);
+
+// The whole file; NotFound when it is not a regular file.
+Result<std::string> ReadText(const std::filesystem::path& path);
+
 }  // namespace asv::datasets::internal

@@ -13,7 +13,9 @@ namespace asv::datasets {
 
 namespace fs = std::filesystem;
 using internal::LineError;
+using internal::Num;
 using internal::ParseDoubles;
+using internal::ReadText;
 using internal::SplitFields;
 using internal::SplitLines;
 
@@ -46,12 +48,6 @@ const char* TrajectoryFormatName(TrajectoryFormat f) {
 
 namespace {
 
-Result<std::string> ReadText(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return Status::NotFound(fmt::format("{}: file not found", path.string()));
-  return ReadFile(path);
-}
-
 Status EmptyError(const fs::path& path) {
   return Status::InvalidInput(fmt::format("{}: no poses in the file", path.string()));
 }
@@ -59,8 +55,6 @@ Status EmptyError(const fs::path& path) {
 // Quaternions in text files are printed with a few digits; more than 1e-3 off
 // unit norm is not rounding but a wrong column or a corrupt line.
 constexpr double kQuatNormTolerance = 1e-3;
-
-std::string Num(double v) { return fmt::format("{}", v); }
 
 }  // namespace
 
