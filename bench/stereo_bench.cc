@@ -19,6 +19,7 @@
 #include "asv/core/check.h"
 #include "asv/datasets/euroc.h"
 #include "asv/vision/circular_matcher.h"
+#include "asv/vision/dataset_calibration.h"
 #include "asv/vision/features.h"
 #include "asv/vision/rectification.h"
 #include "asv/vision/stereo_matcher.h"
@@ -33,19 +34,6 @@ struct Frames {
   cv::Mat raw_left, raw_right;       // frame 0, raw
   std::unique_ptr<Rectifier> rectifier;
 };
-
-CameraCalibration ToVision(const asv::datasets::CameraCalibration& c) {
-  CameraCalibration v;
-  v.fx = c.camera.fx;
-  v.fy = c.camera.fy;
-  v.cx = c.camera.cx;
-  v.cy = c.camera.cy;
-  v.width = c.camera.width;
-  v.height = c.camera.height;
-  for (std::size_t i = 0; i < 4 && i < c.distortion.size(); ++i) v.distortion[i] = c.distortion[i];
-  v.T_B_S = c.T_B_S;
-  return v;
-}
 
 // ../shared/data next to the repository (the build's ASV_SHARED_DATA_DIR, as the
 // tests use it), or the environment's $ASV_SHARED_DATA_DIR.
@@ -65,7 +53,10 @@ Frames LoadFrames() {
     auto c0 = asv::datasets::ReadEurocCameraYaml(mav0 / "cam0/sensor.yaml");
     auto c1 = asv::datasets::ReadEurocCameraYaml(mav0 / "cam1/sensor.yaml");
     ASV_CHECK(c0.ok() && c1.ok(), "EuRoC sensor.yaml");
-    auto r = Rectifier::Create(StereoCalibration{ToVision(*c0), ToVision(*c1)});
+    auto v0 = FromDatasetCalibration(*c0, "cam0");
+    auto v1 = FromDatasetCalibration(*c1, "cam1");
+    ASV_CHECK(v0.ok() && v1.ok(), "EuRoC calibration");
+    auto r = Rectifier::Create(StereoCalibration{*v0, *v1});
     ASV_CHECK(r.ok(), r.status().message());
     f.rectifier = std::make_unique<Rectifier>(std::move(r).value());
     std::vector<fs::path> names;

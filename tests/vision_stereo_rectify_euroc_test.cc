@@ -11,6 +11,7 @@
 
 #include "asv/datasets/euroc.h"
 #include "asv/vision/circular_matcher.h"
+#include "asv/vision/dataset_calibration.h"
 #include "asv/vision/features.h"
 #include "asv/vision/rectification.h"
 
@@ -18,19 +19,6 @@ namespace asv::vision {
 namespace {
 
 namespace fs = std::filesystem;
-
-CameraCalibration ToVision(const datasets::CameraCalibration& c) {
-  CameraCalibration v;
-  v.fx = c.camera.fx;
-  v.fy = c.camera.fy;
-  v.cx = c.camera.cx;
-  v.cy = c.camera.cy;
-  v.width = c.camera.width;
-  v.height = c.camera.height;
-  for (std::size_t i = 0; i < 4 && i < c.distortion.size(); ++i) v.distortion[i] = c.distortion[i];
-  v.T_B_S = c.T_B_S;
-  return v;
-}
 
 // Median |v_left - v_right| of wide-baseline descriptor matches (no epipolar
 // prior), restricted to horizontal offsets a stereo pair can have.
@@ -57,7 +45,10 @@ TEST(EurocRectification, PutsCorrespondingFeaturesOnTheSameRow) {
   auto c0 = datasets::ReadEurocCameraYaml(mav0 / "cam0/sensor.yaml");
   auto c1 = datasets::ReadEurocCameraYaml(mav0 / "cam1/sensor.yaml");
   ASSERT_TRUE(c0.ok() && c1.ok());
-  auto rect = Rectifier::Create(StereoCalibration{ToVision(*c0), ToVision(*c1)});
+  auto v0 = FromDatasetCalibration(*c0, "cam0");
+  auto v1 = FromDatasetCalibration(*c1, "cam1");
+  ASSERT_TRUE(v0.ok() && v1.ok()) << v0.status().ToString() << v1.status().ToString();
+  auto rect = Rectifier::Create(StereoCalibration{*v0, *v1});
   ASSERT_TRUE(rect.ok()) << rect.status().ToString();
   EXPECT_FALSE(rect->is_identity());
   // EuRoC's VI-sensor baseline is about 0.11 m.

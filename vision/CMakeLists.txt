@@ -1,1 +1,1 @@
-asv_module(vision DEPS asv_core opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d PRIVATE_DEPS opencv_video Ceres::ceres)
+asv_module(vision DEPS asv_core asv_datasets opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d PRIVATE_DEPS opencv_video Ceres::ceres)

@@ -18,40 +18,13 @@
 #include "asv/datasets/euroc_imu.h"
 #include "asv/datasets/kitti.h"
 #include "asv/datasets/trajectory_metrics.h"
+#include "asv/vision/dataset_calibration.h"
 #include "asv/vision/rectification.h"
 
 namespace asv::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Converts the dataset reader's calibration into the vision module's.
-Result<vision::CameraCalibration> ToVisionCalibration(const datasets::CameraCalibration& c,
-                                                      const std::string& what) {
-  vision::CameraCalibration v;
-  v.fx = c.camera.fx;
-  v.fy = c.camera.fy;
-  v.cx = c.camera.cx;
-  v.cy = c.camera.cy;
-  v.width = c.camera.width;
-  v.height = c.camera.height;
-  v.T_B_S = c.T_B_S;
-  if (c.distortion_model == "radial-tangential") {
-    if (c.distortion.size() < 4 || c.distortion.size() > 5) {
-      return Status::InvalidInput(fmt::format("{}: radial-tangential needs 4 coefficients, got {}", what,
-                                              c.distortion.size()));
-    }
-    if (c.distortion.size() == 5 && c.distortion[4] != 0.0) {
-      return Status::InvalidInput(fmt::format("{}: k3 distortion is not supported", what));
-    }
-    for (int i = 0; i < 4; ++i) v.distortion[i] = c.distortion[i];
-  } else if (c.distortion_model != "none") {
-    return Status::InvalidInput(fmt::format("{}: distortion model '{}' is not supported", what, c.distortion_model));
-  }
-  const Status s = v.Validate();
-  if (!s.ok()) return Status::InvalidInput(fmt::format("{}: {}", what, s.message()));
-  return v;
-}
 
 std::string FormatPcd(const std::vector<Eigen::Vector3d>& pts) {
   std::string s = fmt::format(
@@ -244,9 +217,9 @@ ReplaySummary RunReplayPipeline(const ReplayOptions& opt) {
     }
   }
   const fs::path cam_dir(opt.dataset);
-  auto c0 = ToVisionCalibration(seq.cam0, (cam_dir / "cam0 calibration").string());
+  auto c0 = vision::FromDatasetCalibration(seq.cam0, (cam_dir / "cam0 calibration").string());
   if (!c0.ok()) return Fail(ReplayStatus::kInvalidInput, c0.status());
-  auto c1 = ToVisionCalibration(seq.cam1, (cam_dir / "cam1 calibration").string());
+  auto c1 = vision::FromDatasetCalibration(seq.cam1, (cam_dir / "cam1 calibration").string());
   if (!c1.ok()) return Fail(ReplayStatus::kInvalidInput, c1.status());
   auto rect_or = vision::Rectifier::Create(vision::StereoCalibration{*c0, *c1});
   if (!rect_or.ok()) {
