@@ -33,7 +33,6 @@ std::string JoinNums(const double* v, int n) {
 }
 
 std::string CameraYaml(const CameraCalibration& cam) {
-  const std::string data = internal::TbsData(cam.T_B_S);
   const double intr[4] = {cam.camera.fx, cam.camera.fy, cam.camera.cx, cam.camera.cy};
   return fmt::format(
       "%YAML:1.0\n"
@@ -41,11 +40,7 @@ std::string CameraYaml(const CameraCalibration& cam) {
       "sensor_type: {}\n"
       "comment: {}\n"
       "\n"
-      "# Sensor extrinsics wrt. the body-frame.\n"
-      "T_BS:\n"
-      "  cols: 4\n"
-      "  rows: 4\n"
-      "  data: [{}]\n"
+      "{}"
       "\n"
       "# Camera specific definitions.\n"
       "rate_hz: {}\n"
@@ -54,7 +49,7 @@ std::string CameraYaml(const CameraCalibration& cam) {
       "intrinsics: [{}] #fu, fv, cu, cv\n"
       "distortion_model: {}\n"
       "distortion_coefficients: [{}]\n",
-      cam.sensor_type, cam.comment.empty() ? "\"\"" : cam.comment, data, Num(cam.rate_hz),
+      cam.sensor_type, cam.comment.empty() ? "\"\"" : cam.comment, internal::TbsBlock(cam.T_B_S), Num(cam.rate_hz),
       cam.camera.width, cam.camera.height, JoinNums(intr, 4), cam.distortion_model,
       JoinNums(cam.distortion.data(), static_cast<int>(cam.distortion.size())));
 }
@@ -289,14 +284,20 @@ Result<Transform> ReadTbs(const fs::path& file, const YAML::Node& root) {
   return T;
 }
 
-std::string TbsData(const Transform& T_B_S) {
+std::string TbsBlock(const Transform& T_B_S) {
   const Eigen::Matrix4d M = T_B_S.matrix();
   std::string data;
   for (int r = 0; r < 4; ++r) {
     data += fmt::format("{}{}, {}, {}, {}", r ? ",\n         " : "", Num(M(r, 0)), Num(M(r, 1)), Num(M(r, 2)),
                         Num(M(r, 3)));
   }
-  return data;
+  return fmt::format(
+      "# Sensor extrinsics wrt. the body-frame.\n"
+      "T_BS:\n"
+      "  cols: 4\n"
+      "  rows: 4\n"
+      "  data: [{}]\n",
+      data);
 }
 
 struct StampedName {

@@ -156,17 +156,12 @@ Status WriteEurocImu(const fs::path& dir, const std::vector<ImuSample>& samples_
     csv += fmt::format("{},{},{},{},{},{},{}\n", s.t, Num(s.gyro_B.x()), Num(s.gyro_B.y()), Num(s.gyro_B.z()),
                        Num(s.accel_B.x()), Num(s.accel_B.y()), Num(s.accel_B.z()));
   }
-  const std::string data = internal::TbsData(T_B_S);
   const std::string yaml = fmt::format(
       "#Default imu sensor yaml file\n"
       "sensor_type: imu\n"
       "comment: ASV Inspect IMU\n"
       "\n"
-      "# Sensor extrinsics wrt. the body-frame.\n"
-      "T_BS:\n"
-      "  cols: 4\n"
-      "  rows: 4\n"
-      "  data: [{}]\n"
+      "{}"
       "rate_hz: {}\n"
       "\n"
       "# inertial sensor noise model parameters (static)\n"
@@ -174,7 +169,7 @@ Status WriteEurocImu(const fs::path& dir, const std::vector<ImuSample>& samples_
       "gyroscope_random_walk: {}       # [ rad / s^2 / sqrt(Hz) ] ( gyro bias diffusion )\n"
       "accelerometer_noise_density: {}  # [ m / s^2 / sqrt(Hz) ]   ( accel \"white noise\" )\n"
       "accelerometer_random_walk: {}    # [ m / s^3 / sqrt(Hz) ].  ( accel bias diffusion )\n",
-      data, Num(noise.rate_hz), Num(noise.gyro_noise), Num(noise.gyro_bias_walk), Num(noise.accel_noise),
+      internal::TbsBlock(T_B_S), Num(noise.rate_hz), Num(noise.gyro_noise), Num(noise.gyro_bias_walk), Num(noise.accel_noise),
       Num(noise.accel_bias_walk));
   ASV_RETURN_IF_ERROR(WriteFileAtomic(imu0 / "data.csv", csv));
   return WriteFileAtomic(imu0 / "sensor.yaml", yaml);

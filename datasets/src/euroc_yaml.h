@@ -19,8 +19,9 @@ Status ReadScalar(const std::filesystem::path& file, const YAML::Node& parent, c
                   std::string* out);
 // T_BS (rows: 4, cols: 4, data: 16 numbers row-major), checked rigid.
 Result<Transform> ReadTbs(const std::filesystem::path& file, const YAML::Node& root);
-// The `data:` list of a T_BS block: 16 numbers row-major, one matrix row a line
-// (continuation lines indented to the list's opening bracket).
-std::string TbsData(const Transform& T_B_S);
+// A sensor.yaml's T_BS block, as EuRoC writes it: its comment line, then rows: 4,
+// cols: 4 and data: 16 numbers row-major, one matrix row a line (continuation
+// lines indented to the list's opening bracket); ends with a newline.
+std::string TbsBlock(const Transform& T_B_S);
 
 }  // namespace asv::datasets::internal
