@@ -2,7 +2,6 @@
 #include "asv/vision/odometry.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <deque>
 #include <unordered_map>
@@ -13,16 +12,11 @@
 #include "asv/vision/triangulation.h"
 #include "flow_prediction.h"
 #include "lk_refinement.h"
+#include "wall_clock.h"
 
 namespace asv::vision {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-}  // namespace
+using internal::Clock;
+using internal::MsSince;
 
 struct StereoOdometry::Keyframe {
   int id = -1;

@@ -1,19 +1,13 @@
 // VO + Kalman filter and motion-capture pose sources (see pose_source.h).
 #include "asv/vision/pose_source.h"
 
-#include <chrono>
-
 #include <fmt/format.h>
 
+#include "wall_clock.h"
+
 namespace asv::vision {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-}  // namespace
+using internal::Clock;
+using internal::MsSince;
 
 const char* ToString(PoseStatus s) {
   switch (s) {

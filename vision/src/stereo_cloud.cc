@@ -1,13 +1,12 @@
 // Mapping cloud from reduced-resolution block matching (see stereo_cloud.h).
 #include "asv/vision/stereo_cloud.h"
 
-#include <chrono>
-
 #include <fmt/format.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "asv/core/check.h"
+#include "wall_clock.h"
 
 namespace asv::vision {
 
@@ -56,7 +55,7 @@ StereoCloudBuilder::StereoCloudBuilder(StereoCloudBuilder&&) noexcept = default;
 StereoCloudBuilder& StereoCloudBuilder::operator=(StereoCloudBuilder&&) noexcept = default;
 
 Result<StereoCloud> StereoCloudBuilder::Compute(const cv::Mat& left, const cv::Mat& right) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = internal::Clock::now();
   Impl& d = *impl_;
   const PinholeCamera& cam = d.rig.camera;
   for (const cv::Mat* m : {&left, &right}) {
@@ -94,7 +93,7 @@ Result<StereoCloud> StereoCloudBuilder::Compute(const cv::Mat& left, const cv::M
       out.points_C.emplace_back((uf - cam.cx) * z / cam.fx, (vf - cam.cy) * z / cam.fy, z);
     }
   }
-  out.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out.time_ms = internal::MsSince(t0);
   return out;
 }
 
