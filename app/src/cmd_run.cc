@@ -62,8 +62,16 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     ClosedLoopOptions o;
     o.scenario = *sc;
     o.seed = args->seed;
-    o.perception = args->perception;
-    o.pose = !args->pose.empty() ? args->pose : (args->perception == "oracle" ? "mocap" : "vo");
+    auto perception = ParsePerceptionMode(args->perception);
+    if (!perception.ok()) return ReportStatus("run", perception.status());
+    o.perception = *perception;
+    if (args->pose.empty()) {
+      o.pose = o.perception == PerceptionMode::kOracle ? PoseMode::kMocap : PoseMode::kVo;
+    } else {
+      auto pose = ParsePoseMode(args->pose);
+      if (!pose.ok()) return ReportStatus("run", pose.status());
+      o.pose = *pose;
+    }
     o.interactive = args->interactive;
     o.max_sim_time_s = args->max_time_s;
     o.print = !args->quiet;
@@ -89,8 +97,8 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     }
     auto r = RunClosedLoop(o);
     if (!r.ok()) return ReportStatus("run", r.status());
-    if (!r->success) {
-      std::fprintf(stderr, "asv run: mission failed: %s (report in %s)\n", r->status.c_str(), r->out_dir.c_str());
+    if (r->status != MissionStatus::kSucceeded) {
+      std::fprintf(stderr, "asv run: mission failed: %s (report in %s)\n", r->message.c_str(), r->out_dir.c_str());
       return 1;
     }
     return 0;

@@ -14,6 +14,7 @@
 namespace asv::datasets {
 
 namespace fs = std::filesystem;
+using internal::Num;
 
 namespace {
 
@@ -121,7 +122,6 @@ Result<std::vector<ImuSample>> ReadImuCsv(const fs::path& csv) {
   return out;
 }
 
-std::string Num(double v) { return fmt::format("{}", v); }
 
 }  // namespace
 
@@ -156,22 +156,12 @@ Status WriteEurocImu(const fs::path& dir, const std::vector<ImuSample>& samples_
     csv += fmt::format("{},{},{},{},{},{},{}\n", s.t, Num(s.gyro_B.x()), Num(s.gyro_B.y()), Num(s.gyro_B.z()),
                        Num(s.accel_B.x()), Num(s.accel_B.y()), Num(s.accel_B.z()));
   }
-  const Eigen::Matrix4d M = T_B_S.matrix();
-  std::string data;
-  for (int r = 0; r < 4; ++r) {
-    data += fmt::format("{}{}, {}, {}, {}", r ? ",\n         " : "", Num(M(r, 0)), Num(M(r, 1)), Num(M(r, 2)),
-                        Num(M(r, 3)));
-  }
   const std::string yaml = fmt::format(
       "#Default imu sensor yaml file\n"
       "sensor_type: imu\n"
       "comment: ASV Inspect IMU\n"
       "\n"
-      "# Sensor extrinsics wrt. the body-frame.\n"
-      "T_BS:\n"
-      "  cols: 4\n"
-      "  rows: 4\n"
-      "  data: [{}]\n"
+      "{}"
       "rate_hz: {}\n"
       "\n"
       "# inertial sensor noise model parameters (static)\n"
@@ -179,7 +169,7 @@ Status WriteEurocImu(const fs::path& dir, const std::vector<ImuSample>& samples_
       "gyroscope_random_walk: {}       # [ rad / s^2 / sqrt(Hz) ] ( gyro bias diffusion )\n"
       "accelerometer_noise_density: {}  # [ m / s^2 / sqrt(Hz) ]   ( accel \"white noise\" )\n"
       "accelerometer_random_walk: {}    # [ m / s^3 / sqrt(Hz) ].  ( accel bias diffusion )\n",
-      data, Num(noise.rate_hz), Num(noise.gyro_noise), Num(noise.gyro_bias_walk), Num(noise.accel_noise),
+      internal::TbsBlock(T_B_S), Num(noise.rate_hz), Num(noise.gyro_noise), Num(noise.gyro_bias_walk), Num(noise.accel_noise),
       Num(noise.accel_bias_walk));
   ASV_RETURN_IF_ERROR(WriteFileAtomic(imu0 / "data.csv", csv));
   return WriteFileAtomic(imu0 / "sensor.yaml", yaml);

@@ -78,7 +78,6 @@ struct PlanSupervisor::Impl {
     MacroResult r;
     r.action_id = action->id;
     r.status = ok ? MacroStatus::kSucceeded : MacroStatus::kFailed;
-    r.success = ok;
     r.message = msg;
     pending_result = r;
     ctx.micros.clear();
@@ -235,7 +234,7 @@ void PlanSupervisor::Cancel(SimTimeNs t, const std::string& why) {
   d.ctx.hold_pose = d.ctx.Pose();
   d.ctx.RestAt(d.ctx.hold_pose);
   d.ctx.have_ref = true;
-  if (s.mode != ControlMode::kLanded && s.mode != ControlMode::kDocked) d.ctx.SwitchMode(t, ControlMode::kHover);
+  if (s.mode != ControlMode::kLanded && s.mode != ControlMode::kDocked) d.ctx.RequestMode(t, ControlMode::kHover);
 }
 
 void PlanSupervisor::SetTeleop(SimTimeNs t, bool on) {
@@ -243,7 +242,7 @@ void PlanSupervisor::SetTeleop(SimTimeNs t, bool on) {
   if (d.teleop == on) return;
   d.teleop = on;
   d.teleop_v.setZero();
-  d.ctx.SwitchMode(t, on ? ControlMode::kTeleop : ControlMode::kHover);
+  d.ctx.RequestMode(t, on ? ControlMode::kTeleop : ControlMode::kHover);
   if (on) {
     d.reactions.StartTeleop(t);
   } else {
