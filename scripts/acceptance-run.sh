@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
-# Issue 7 acceptance matrix (the long version of tests/closed_loop_run_test.cc):
-# every catalogue scenario with --perception oracle --pose mocap for seeds 1 2 3
-# (acceptance 1 and 2), the pop-ups (acceptance 3), and the vision scenarios with
-# --perception vision --pose vo (acceptance 1, vision part, and 6).
+# The closed loop's acceptance matrix (the long version of tests/closed_loop_run_test.cc):
+# every catalogue scenario with --perception oracle --pose mocap for seeds 1 2 3,
+# the pop-ups, and the vision scenarios with --perception vision --pose vo.
 # Prints one Markdown table row per run from its report.json (Tp, Tr, Te, Lp,
 # Nr, brakes, escapes, collisions, min clearance, realtime factor, status).
 # Usage: scripts/acceptance-run.sh [BUILD_DIR] [OUT] [oracle|popup|vision|all]
