@@ -172,6 +172,33 @@ TEST(UnknownSpace, SpeedBoundStopsTheVehicleBeforeUnobservedSpace) {
   EXPECT_LT((f.p() - f.action.args.pose.p).norm(), 0.15);
 }
 
+// A goal the map holds 0.05 m inside the planner's clearance of a wall (map
+// noise beside an inspection target) is moved to the nearest valid point
+// within the goal tolerance, and the flight arrives there; a goal deeper
+// inside than the tolerance still fails.
+TEST(GoalRelaxation, GoalJustInsideTheClearanceIsMovedWithinTheTolerance) {
+  for (const double inside : {0.05, 0.30}) {
+    const double radius = PlanSupervisorOptions{}.vehicle_radius_m;
+    const Eigen::Vector3d goal(5.0, 2.0, 1.0);
+    Flight f(false, {1, 2, 1}, goal);
+    // A wall whose cubes lie about `inside` nearer to the goal than the
+    // planner's clearance (centre distances: an exact map).
+    const double x = goal.x() + radius - inside + 0.05;
+    Fill(&f.grid, {x, 0.05, 0.05}, {x, 3.95, 2.95}, mapping::CellState::kObstacle);
+    f.Start();
+    f.Run(SecondsToNs(60));
+    ASSERT_TRUE(f.result.has_value());
+    if (inside < PlanSupervisorOptions{}.goal_tolerance_m) {
+      EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+      EXPECT_EQ(f.Count("goal_relaxed"), 1 + f.Count("replan"));
+      EXPECT_LT((f.p() - goal).norm(), PlanSupervisorOptions{}.goal_tolerance_m + 0.02);
+    } else {
+      EXPECT_EQ(f.result->status, MacroStatus::kFailed);
+      EXPECT_NE(f.result->message.find("invalid_goal"), std::string::npos) << f.result->message;
+    }
+  }
+}
+
 // An obstacle appears on the path in the escape band (T_b < t_ttc <= T_e).
 // Observed-free space is only the 0.6 m wide corridor the vehicle flies in:
 // no escape target keeps the clearance from unknown cubes, so the vehicle

@@ -114,9 +114,40 @@ planning::TrajectoryStart SupervisorContext::CurrentStart(bool from_motion) cons
   return s;
 }
 
-Result<Path> SupervisorContext::PlanPath(SimTimeNs t, const Waypoint& from, const Waypoint& goal, bool cautious,
+std::optional<Eigen::Vector3d> SupervisorContext::NearestValidGoal(const Eigen::Vector3d& g) const {
+  const double tol = opt.goal_tolerance_m;
+  const int n = 6;  // steps of tol / 6 per axis
+  const double step = tol / n;
+  std::optional<Eigen::Vector3d> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int z = -n; z <= n; ++z) {
+    for (int y = -n; y <= n; ++y) {
+      for (int x = -n; x <= n; ++x) {
+        const Eigen::Vector3d off = Eigen::Vector3d(x, y, z) * step;
+        const double d = off.norm();
+        if (d > tol + 1e-12 || d >= best_d) continue;
+        if (!checker->StateValid(g + off)) continue;
+        best = g + off;
+        best_d = d;
+      }
+    }
+  }
+  return best;
+}
+
+Result<Path> SupervisorContext::PlanPath(SimTimeNs t, const Waypoint& from, const Waypoint& wanted, bool cautious,
                                          int attempt, double* wall_s) {
   map.Refresh();
+  Waypoint goal = wanted;
+  if (!checker->StateValid(goal.p)) {
+    if (const auto q = NearestValidGoal(goal.p)) {
+      log->Emit(t, "goal_relaxed")
+          .Add("goal", fmt::format("{:.3f},{:.3f},{:.3f}", goal.p.x(), goal.p.y(), goal.p.z()))
+          .Add("to", fmt::format("{:.3f},{:.3f},{:.3f}", q->x(), q->y(), q->z()))
+          .Add("moved_m", (*q - goal.p).norm());
+      goal.p = *q;
+    }
+  }
   planning::RefineOptions ro;
   ro.seed = DeriveSeed(opt.seed, fmt::format("plan{}", query++));
   ro.max_solves = opt.plan_max_solves * (cautious ? 2 : 1) * (attempt + 1);

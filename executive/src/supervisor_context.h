@@ -108,9 +108,16 @@ struct SupervisorContext {
   // `from_motion`), else the vehicle's pose at rest.
   planning::TrajectoryStart CurrentStart(bool from_motion) const;
   // Refine_RRT from `from` to `goal`: the budget is the options' (doubled for
-  // cautious flights, times attempt + 1), seeded per query. Logs path_planned.
+  // cautious flights, times attempt + 1), seeded per query. A goal the map
+  // holds inside the planner's clearance (map noise, or a surface first seen
+  // beside it) is replaced by NearestValidGoal when there is one (event
+  // goal_relaxed): the flight counts as arrived within the goal tolerance
+  // anyway. Logs path_planned.
   Result<Path> PlanPath(SimTimeNs t, const Waypoint& from, const Waypoint& goal, bool cautious, int attempt,
                         double* wall_s);
+  // The valid point nearest to g within the options' goal tolerance (searched
+  // on a grid of a sixth of it per axis, 13^3 points), nullopt when none.
+  std::optional<Eigen::Vector3d> NearestValidGoal(const Eigen::Vector3d& g) const;
   // Where to back off to when `p` is closer to an obstacle than the planner's
   // clearance (a start the planner refuses): along the distance field's
   // gradient (central differences over one cube) by the missing clearance
