@@ -30,7 +30,7 @@ run() {
   local sc=$1 seed=$2 per=$3 pose=$4
   local dir="$OUT/$sc-$per-$pose-$seed"
   rm -rf "$dir"
-  "$ASV" run "$sc" --seed "$seed" --perception "$per" --pose "$pose" --out "$dir" --quiet >/dev/null
+  "$ASV" run "$sc" --seed "$seed" --perception "$per" --pose "$pose" --out "$dir" --force --quiet >/dev/null
   local rc=$?
   if [ -f "$dir/report.json" ]; then row "$dir"; else echo "| $sc | $seed | $per/$pose | no report (exit $rc) |"; fi
   [ $rc -eq 0 ] || fails=$((fails + 1))

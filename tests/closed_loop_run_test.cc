@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -188,6 +189,26 @@ TEST(ClosedLoopRun, MalformedCommandsFileIsBadInputNamingFileAndLineWithNoOutput
   const std::string err = *ReadFile(dir / "err.txt");
   EXPECT_NE(err.find("cmds.txt:2"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+// A user's earlier results are never replaced unless asked: an existing
+// --out folder is refused (exit 2, the message names it and --force) and
+// left exactly as it was.
+TEST(ClosedLoopRun, ExistingOutputFolderIsRefusedWithoutForce) {
+  const fs::path dir = TestDir("exists");
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "mine.txt") << "keep";
+  const std::string cmd = std::string(ASV_BINARY) + " run indoor-test1 --quiet --max-time 1 --out " + out.string() +
+                          " 2> " + (dir / "err.txt").string();
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  const std::string err = *ReadFile(dir / "err.txt");
+  EXPECT_NE(err.find(out.string()), std::string::npos) << err;
+  EXPECT_NE(err.find("--force"), std::string::npos) << err;
+  EXPECT_EQ(*ReadFile(out / "mine.txt"), "keep");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
   fs::remove_all(dir);
 }
 

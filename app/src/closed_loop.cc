@@ -585,7 +585,7 @@ vision::VoPoseSourceOptions ClosedLoopVoOptions(const Scenario& sc, const Stereo
 
 Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   ASV_RETURN_IF_ERROR(o.Validate());
-  auto staged = StagedDirectory::Create(o.out_dir);
+  auto staged = StagedDirectory::Create(o.out_dir, o.force);
   if (!staged.ok()) return staged.status();
   ClosedLoop loop(o, std::move(*staged));
   ASV_RETURN_IF_ERROR(loop.Init());

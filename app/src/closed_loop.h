@@ -50,6 +50,7 @@ struct ClosedLoopOptions {
   std::vector<executive::UserCommand> commands;
   bool interactive = false;  // read commands from stdin; paces the loop to real time
   std::filesystem::path out_dir;
+  bool force = false;  // replace an existing out_dir (asv run --force)
   double max_sim_time_s = 0.0;  // <= 0: from the mission (distance / min speed, bounded)
   bool print = true;            // a line per macro-action, the summary table
   // Camera frames to keep (simulated seconds, ascending): at the first camera

@@ -17,6 +17,7 @@ struct CalibrateArgs {
   std::string board = "9x6";
   double square_m = 0.025;
   std::string out;
+  bool force = false;
 };
 
 Status ParseBoard(const std::string& s, vision::ChessboardOptions* o) {
@@ -46,7 +47,7 @@ int RunCalibrate(const CalibrateArgs& a) {
   }
   // Everything is written into a staging folder and moved into place at the end,
   // so a failure leaves nothing behind.
-  auto staged = StagedDirectory::Create(a.out);
+  auto staged = StagedDirectory::Create(a.out, a.force);
   if (!staged.ok()) return ReportStatus(cmd, staged.status());
   const std::filesystem::path root = staged->path();
   std::error_code ec;
@@ -87,6 +88,7 @@ void AddCalibrateCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--square", args->square_m, "square size in metres")->required();
   sub->add_option("--out", args->out, "output folder (gets cam0/sensor.yaml, cam1/sensor.yaml)")
       ->required();
+  sub->add_flag("--force", args->force, "replace an existing output folder");
   table.Add(sub, [args] { return RunCalibrate(*args); });
 }
 

@@ -23,6 +23,7 @@ struct MapBuildArgs {
   std::string cloud;
   std::string origin;
   std::string out;
+  bool force = false;
   double resolution_m = 0.10;
   double max_range_m = 10.0;
   int threshold = 1;
@@ -100,7 +101,7 @@ int Run(const MapBuildArgs& a) {
     insert_ms += st.time_ms;
   }
 
-  auto staged = StagedDirectory::Create(a.out);
+  auto staged = StagedDirectory::Create(a.out, a.force);
   if (!staged.ok()) return ReportStatus(cmd, staged.status());
   const auto& dir = staged->path();
   auto bt = mapping::ExportOctoMapBinary(grid, dir / "map.bt");
@@ -148,6 +149,7 @@ void AddMapBuildCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--resolution", a->resolution_m, "cube size, m")->capture_default_str();
   sub->add_option("--max-range", a->max_range_m, "points farther from the origin are skipped, m")->capture_default_str();
   sub->add_option("--out", a->out, "output folder")->required();
+  sub->add_flag("--force", a->force, "replace an existing output folder");
   sub->add_option("--threshold", a->threshold,
                   "inliers (from distinct origins) for an obstacle; 1: every hit cube (like OctoMap on one scan)")
       ->capture_default_str();

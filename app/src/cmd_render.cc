@@ -35,6 +35,7 @@ namespace {
 struct RenderArgs {
   std::string scenario;
   std::string out;
+  bool force = false;
   std::optional<int> frames;
   std::optional<double> duration_s;
   std::string trajectory;
@@ -127,7 +128,7 @@ Status RunRender(const RenderArgs& a) {
   if (!poses.ok()) return poses.status();
   if (poses->empty()) return Status::InvalidInput("no frame to render");
 
-  auto staged = StagedDirectory::Create(a.out);
+  auto staged = StagedDirectory::Create(a.out, a.force);
   if (!staged.ok()) return staged.status();
   auto renderer = render::StereoRenderer::Create(*sc, ro);
   if (!renderer.ok()) return renderer.status();
@@ -162,6 +163,7 @@ void AddRenderCommand(CLI::App& root, CommandTable& table) {
   CLI::App* sub = root.add_subcommand("render", "Render a stereo sequence of a scenario (EuRoC ASL layout)");
   sub->add_option("scenario", args->scenario, "Scenario name (asv scenarios) or YAML file")->required();
   sub->add_option("--out", args->out, "Output folder (gets mav0/...)")->required();
+  sub->add_flag("--force", args->force, "Replace an existing output folder");
   auto* frames = sub->add_option("--frames", args->frames, "Number of frames (default: 10 s of flight)");
   sub->add_option("--duration", args->duration_s, "Seconds of flight to render")->excludes(frames);
   sub->add_option("--trajectory", args->trajectory, "TUM body trajectory to render (t x y z qx qy qz qw)");

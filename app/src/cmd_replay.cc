@@ -23,6 +23,7 @@ void AddReplayCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("dataset", args->dataset, "Sequence folder (EuRoC: holding mav0/; KITTI: sequences/NN)")->required();
   sub->add_option("--format", args->format, "euroc or kitti")->capture_default_str();
   sub->add_option("--out", args->out, "Output folder (default out/replay-<dataset name>)");
+  sub->add_flag("--force", args->force, "Replace an existing output folder");
   sub->add_option("--max-frames", args->max_frames, "Process at most N frames (0: all)")->capture_default_str();
   sub->add_option("--seed", args->seed, "Master seed (RANSAC streams derive from it)")->capture_default_str();
   sub->add_option("--window-keyframes", args->window_keyframes,

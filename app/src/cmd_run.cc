@@ -18,6 +18,7 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
   struct Args {
     std::string scenario = "indoor-test1";
     std::string out;
+    bool force = false;
     std::uint64_t seed = 1;
     std::string commands;
     bool interactive = false;
@@ -35,6 +36,7 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
   CLI::App* sub = root.add_subcommand("run", "Closed-loop mission in a scenario (default: indoor-test1, Inspect)");
   sub->add_option("scenario", args->scenario, "scenario name (asv scenarios) or YAML path");
   sub->add_option("--out", args->out, "output folder (default out/<scenario>-<seed>)");
+  sub->add_flag("--force", args->force, "replace an existing output folder");
   sub->add_option("--seed", args->seed, "master seed");
   sub->add_option("--commands", args->commands, "script of user commands: lines '<sim-time-s> <command> [args]'");
   sub->add_flag("--interactive", args->interactive, "read user commands from standard input (real-time pacing)");
@@ -89,6 +91,7 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
       if (!cmds.ok()) return ReportStatus("run", cmds.status());
       o.commands = *cmds;
     }
+    o.force = args->force;
     o.out_dir = args->out.empty() ? std::filesystem::path("out") / (sc->name + "-" + std::to_string(args->seed))
                                   : std::filesystem::path(args->out);
     if (!o.out_dir.parent_path().empty()) {

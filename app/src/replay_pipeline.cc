@@ -235,7 +235,7 @@ ReplaySummary RunReplayPipeline(const ReplayOptions& opt) {
   if (auto T0 = datasets::InterpolatePose(seq.ground_truth, seq.frames.front().t_ns)) vo_opt.T_W_B_initial = *T0;
   vision::VoPoseSource vo(rect.rig(), vo_opt);
 
-  auto staged_or = StagedDirectory::Create(opt.out);
+  auto staged_or = StagedDirectory::Create(opt.out, opt.force);
   if (!staged_or.ok()) return Fail(ReplayStatus::kIoError, staged_or.status());
   StagedDirectory& staged = *staged_or;
 

@@ -32,6 +32,7 @@ struct ReplayOptions {
   std::string dataset;       // EuRoC: the folder holding mav0/ (or mav0); KITTI: sequences/NN
   std::string format = "euroc";  // "euroc" or "kitti"
   std::string out;           // output folder (required)
+  bool force = false;        // replace an existing output folder
   int max_frames = 0;        // 0: all
   std::uint64_t seed = 1;    // master seed; the RANSAC stream derives from it
   bool use_imu = true;       // EuRoC imu0 when present

@@ -82,6 +82,19 @@ TEST(StagedDirectory, LeavesNothingBehindUnlessCommitted) {
     ASSERT_TRUE(dir->Commit().ok());
   }
   EXPECT_EQ(*ReadFile(base / "out" / "x.txt"), "whole");
+  // An existing result is refused unless replacing is asked for.
+  {
+    auto refused = StagedDirectory::Create(base / "out");
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.status().code(), StatusCode::kInvalidInput);
+    EXPECT_NE(refused.status().message().find("--force"), std::string::npos);
+    auto dir = StagedDirectory::Create(base / "out", /*replace_existing=*/true);
+    ASSERT_TRUE(dir.ok());
+    ASSERT_TRUE(WriteFileAtomic(dir->path() / "y.txt", "new").ok());
+    ASSERT_TRUE(dir->Commit().ok());
+  }
+  EXPECT_EQ(*ReadFile(base / "out" / "y.txt"), "new");
+  EXPECT_FALSE(fs::exists(base / "out" / "x.txt"));
   EXPECT_FALSE(StagedDirectory::Create("/proc/forbidden/out").ok());
   fs::remove_all(base);
 }

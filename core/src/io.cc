@@ -48,9 +48,14 @@ Result<std::string> ReadFile(const fs::path& path) {
   return ss.str();
 }
 
-Result<StagedDirectory> StagedDirectory::Create(const fs::path& final_path) {
+Result<StagedDirectory> StagedDirectory::Create(const fs::path& final_path, bool replace_existing) {
   fs::path abs = fs::absolute(final_path).lexically_normal();
   if (abs.filename().empty()) abs = abs.parent_path();
+  std::error_code exists_ec;
+  if (!replace_existing && fs::symlink_status(abs, exists_ec).type() != fs::file_type::not_found && !exists_ec) {
+    return Status::InvalidInput(
+        fmt::format("{}: output folder exists; pass --force to replace it", final_path.string()));
+  }
   const fs::path staging = abs.parent_path() / ("." + abs.filename().string() + UniqueSuffix());
   std::error_code ec;
   fs::remove_all(staging, ec);

@@ -20,12 +20,15 @@ Result<std::string> ReadFile(const std::filesystem::path& path);
 // An output folder built under a temporary sibling name and moved into place by
 // Commit(). If the object is destroyed before Commit() (an error path), the
 // temporary folder is removed, so a failed command leaves nothing behind.
-// A folder that already exists at the final path is replaced on Commit().
+// A folder (or file) that already exists at the final path is replaced on
+// Commit() only when Create was given `replace_existing` (a command's --force);
+// otherwise Create refuses it, so a user's earlier results are never lost.
 class StagedDirectory {
  public:
-  // Creates the temporary folder; fails with IoError naming `final_path` when the
-  // parent is not writable.
-  static Result<StagedDirectory> Create(const std::filesystem::path& final_path);
+  // Creates the temporary folder; fails with InvalidInput naming `final_path`
+  // when something exists there and `replace_existing` is false, with IoError
+  // when the parent is not writable.
+  static Result<StagedDirectory> Create(const std::filesystem::path& final_path, bool replace_existing = false);
 
   StagedDirectory(StagedDirectory&& other) noexcept;
   StagedDirectory& operator=(StagedDirectory&&) = delete;
