@@ -22,6 +22,11 @@ PrimitiveSupervisorOptions PrimitiveOptions(const PlanSupervisorOptions& o) {
   return po;
 }
 
+// See SupervisorContext::MapKeepsUnknown.
+bool KeepsUnknown(const mapping::VoxelGrid& grid, const PlanSupervisorOptions& o) {
+  return o.keep_out_of_unknown && grid.options().initial_state == mapping::CellState::kUnknown;
+}
+
 }  // namespace
 
 double WallSeconds(WallClock::time_point a, WallClock::time_point b) {
@@ -32,9 +37,8 @@ SupervisorContext::SupervisorContext(const mapping::VoxelGrid* g, const Aabb& b,
                                      const PlanSupervisorOptions& o)
     : grid(g), bounds(b), vehicle(v), log(l), opt(o),
       map(g, b, 0.5,
-          o.surface_distances && o.keep_out_of_unknown && g->options().initial_state == mapping::CellState::kUnknown
-              ? planning::ObstacleDistance::kCubeSurfaces
-              : planning::ObstacleDistance::kCubeCentres),
+          o.surface_distances && KeepsUnknown(*g, o) ? planning::ObstacleDistance::kCubeSurfaces
+                                                     : planning::ObstacleDistance::kCubeCentres),
       cm({}, v->State().mode), prim(v, &cm, PrimitiveOptions(o)) {
   planning::ValidityOptions vo;
   vo.vehicle_radius_m = o.vehicle_radius_m;
@@ -209,9 +213,7 @@ void SupervisorContext::ClearTrajectory() {
   clearance_low = false;
 }
 
-bool SupervisorContext::MapKeepsUnknown() const {
-  return opt.keep_out_of_unknown && grid->options().initial_state == mapping::CellState::kUnknown;
-}
+bool SupervisorContext::MapKeepsUnknown() const { return KeepsUnknown(*grid, opt); }
 
 double SupervisorContext::StopDistance() const {
   return opt.speed_max_mps * opt.speed_max_mps / (2.0 * opt.brake_decel_mps2);
