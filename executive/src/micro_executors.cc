@@ -48,16 +48,26 @@ class HoldExecutor final : public MicroExecutor {
 // trajectory's clock is slowed by the ratio of bounded to planned speed;
 // micro_t0 moves on):
 //  - stop inside observed-free space: v <= sqrt(2 a d_free), d_free the
-//    observed-free distance ahead (FreeDistanceAhead), a the smaller of the
-//    brake deceleration and the trajectory's acceleration limit (a gentle
-//    stop: a hard one pitches the camera and costs the odometry its track);
-//    held still for kGovernorStallS the bound lets go for the rest of the
-//    trajectory (event unknown_stall): the camera cannot see there (a climb);
+//    observed-free distance ahead of the hull's cross-section widened by the
+//    segment's md (FreeDistanceAhead; md at least kUnknownSideMinM and at most
+//    kUnknownSideMaxM), a the smaller of the brake deceleration and the
+//    trajectory's acceleration limit (a gentle stop: a hard one pitches the
+//    camera and costs the odometry its track);
+//  - held still by unknown space for kLookAfterS, the governor asks for a
+//    look (ctx.look_at: the reaction controller turns the camera there and
+//    plans again), at most kMaxLooks per macro-action and not twice at the
+//    same cube (LookedAt); past those, held still
+//    for kGovernorStallS the bound lets go for the rest of the trajectory
+//    (event unknown_stall): the camera cannot see there (a climb);
 //  - the clearance reaction's slow-down: while the hull's clearance on the map
 //    (estimated pose) is below the segment's md, v <= ms of that clearance (the
 //    segment-constraint rule, section 1.2; at least the cautious speed),
 //    event clearance_low on entry.
 constexpr double kGovernorStallS = 3.0;
+constexpr double kLookAfterS = 1.0;
+constexpr int kMaxLooks = 6;
+constexpr double kUnknownSideMinM = 0.05;
+constexpr double kUnknownSideMaxM = 0.30;
 
 double ClearanceSpeed(const SupervisorContext& ctx, SimTimeNs t, bool* low) {
   *low = false;
@@ -74,6 +84,15 @@ double ClearanceSpeed(const SupervisorContext& ctx, SimTimeNs t, bool* low) {
   return std::max(ctx.opt.speed_min_mps, planning::ConstraintFromDistance(std::max(0.0, clearance), co).max_speed_mps);
 }
 
+// Whether a look of this macro-action already faced the cube of `q` or one
+// beside it: looking again from where the vehicle stands would not map it.
+bool LookedAt(const SupervisorContext& ctx, const Eigen::Vector3d& q) {
+  const double near = 1.5 * ctx.grid->resolution();
+  for (const auto& p : ctx.looked_at)
+    if ((p - q).norm() < near) return true;
+  return false;
+}
+
 // Returns the rate of the trajectory's clock this tick (1: not slowed).
 double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const MicroSpec& m = ctx.micros.front();
@@ -84,9 +103,11 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const double a = std::min(ctx.opt.brake_decel_mps2, ctx.opt.max_acc_mps2);
   const double v = ctx.traj->Sample(Elapsed(ctx, t)).v_W.norm();
   double v_free = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d blocking = Eigen::Vector3d::Zero();
   if (!ctx.governor_released) {
     const double look = ctx.opt.vehicle_radius_m + v * v / (2 * a) + ctx.grid->resolution();
-    v_free = std::sqrt(2 * a * std::max(0.0, ctx.FreeDistanceAhead(t, look)));
+    const double side = std::clamp(ctx.SegmentMinDistance(t), kUnknownSideMinM, kUnknownSideMaxM);
+    v_free = std::sqrt(2 * a * std::max(0.0, ctx.FreeDistanceAhead(t, look, side, &blocking)));
   }
   bool low = false;
   const double v_clear = ClearanceSpeed(ctx, t, &low);
@@ -103,7 +124,10 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const double rate = v_allow / v;
   ctx.micro_t0 += SecondsToNs(dt * (1.0 - rate));
   ctx.governor_stall_s = (rate < 1e-3 && v_free <= v_clear) ? ctx.governor_stall_s + dt : 0.0;
-  if (ctx.governor_stall_s >= kGovernorStallS) {
+  if (ctx.governor_stall_s >= kLookAfterS && ctx.unknown_looks < kMaxLooks && m.has_goal &&
+      !LookedAt(ctx, blocking)) {
+    ctx.look_at = blocking;
+  } else if (ctx.governor_stall_s >= kGovernorStallS) {
     ctx.governor_released = true;
     ctx.log->Emit(t, "unknown_stall").Add("micro", m.name).Add("held_s", ctx.governor_stall_s);
   }

@@ -151,6 +151,10 @@ struct PlanSupervisor::Impl {
       }
       const MicroOutcome o = ExecutorFor(ctx.micros.front().kind).Step(ctx, t);
       UpdateRequiredClearance(t);
+      if (o.status == MicroStatus::kRunning && ctx.look_at) {
+        Apply(t, reactions.LookAtUnknown(t));
+        return std::nullopt;
+      }
       if (o.status == MicroStatus::kRunning) return std::nullopt;
       if (o.status == MicroStatus::kFailed) {
         Finish(false, o.message);
@@ -216,6 +220,8 @@ void PlanSupervisor::Start(SimTimeNs /*t*/, const MacroAction& action) {
   d.action = action;
   d.ctx.micros.clear();
   d.ctx.micro_started = false;
+  d.ctx.unknown_looks = 0;
+  d.ctx.looked_at.clear();
   d.pending_result.reset();
   for (auto& m : ExpandMacro(action, d.ctx.Pose(), d.ctx.bounds, ExpansionFrom(d.ctx.opt))) d.ctx.micros.push_back(m);
 }

@@ -44,8 +44,9 @@ Status ReactionControllerOptions::Validate() const {
   ASV_RETURN_IF_ERROR(monitor.Validate());
   ASV_RETURN_IF_ERROR(policy.Validate());
   ASV_RETURN_IF_ERROR(teleop.Validate());
-  if (!(replan_time_s > 0) || !(brake_decel_mps2 > 0) || !(brake_settle_s >= 0) || !(hover_after_brake_s >= 0))
-    return Status::InvalidInput("reactions: t_rp and the brake deceleration > 0, settle and hover times >= 0");
+  if (!(replan_time_s > 0) || !(brake_decel_mps2 > 0) || !(brake_settle_s >= 0) || !(hover_after_brake_s >= 0) ||
+      !(look_dwell_s >= 0))
+    return Status::InvalidInput("reactions: t_rp and the brake deceleration > 0, settle, hover and look times >= 0");
   return Status::Ok();
 }
 
@@ -140,6 +141,32 @@ std::optional<QueueEdit> ReactionController::OnMapUpdated(SimTimeNs t) {
   const double v = c.last_ref.v_W.norm();
   c.log->Emit(t, "brake").Add("speed_mps", v).Add("stop_distance_m", v * v / (2 * options_.brake_decel_mps2));
   return BrakeThenHover(true, PlanToMicro(m.goal, m.cautious));
+}
+
+QueueEdit ReactionController::LookAtUnknown(SimTimeNs t) {
+  SupervisorContext& c = *ctx_;
+  const Eigen::Vector3d q = *c.look_at;
+  c.look_at.reset();
+  ++c.unknown_looks;
+  c.looked_at.push_back(q);
+  ++c.stats.nr;
+  const MicroSpec& m = c.micros.front();
+  const Eigen::Vector3d p = c.last_ref.p_W;
+  const Eigen::Vector2d d = (q - p).head<2>();
+  const double yaw = d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : c.last_ref.yaw_rad;
+  c.stats.replan_points.push_back(p);
+  c.log->Emit(t, "unknown_ahead")
+      .Add("at", Xyz(q))
+      .Add("micro", m.name)
+      .Add("yaw_deg", yaw * 180.0 / M_PI)
+      .Add("look", std::int64_t{c.unknown_looks})
+      .Add("reaction", std::string("look"));
+  QueueEdit e;
+  e.pop_front = true;
+  e.push_front.push_back(StraightMicro("look", ControlMode::kHover, p, yaw, c.opt.speed_min_mps));
+  e.push_front.push_back(HoldMicro("look_dwell", ControlMode::kHover, options_.look_dwell_s));
+  if (!c.FrontIsEscapeBeforePlan()) e.push_front.push_back(PlanToMicro(m.goal, m.cautious));
+  return e;
 }
 
 std::optional<QueueEdit> ReactionController::CheckHullClearance(SimTimeNs t) {

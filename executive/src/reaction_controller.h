@@ -34,6 +34,7 @@ struct ReactionControllerOptions {
   double brake_decel_mps2 = 1.5;  // the vehicle's brake deceleration
   double brake_settle_s = 0.5;    // allowed beyond v / brake_decel to come to rest
   double hover_after_brake_s = 0.5;
+  double look_dwell_s = 1.0;  // hover facing unknown space so the camera maps it
   TelemanOptions teleop;
   Status Validate() const;
 };
@@ -51,6 +52,16 @@ class ReactionController {
   // and escapes only to observed-free targets along paths clear of unknown
   // cubes (else a brake).
   std::optional<QueueEdit> OnMapUpdated(SimTimeNs t);
+
+  // The look: the speed governor held a monitored flight still before unknown
+  // space across its path (ctx.look_at, see micro_executors.cc). The vehicle
+  // turns on the spot to face that point (a forward camera sees only ahead of
+  // it: space beside the path stays unknown until it is faced), hovers for
+  // look_dwell_s while the map takes the frames in, and plans to the goal
+  // again from rest (an interrupted escape is dropped: its plan to the goal
+  // follows). Event unknown_ahead with reaction "look". Precondition:
+  // ctx.look_at is set and a monitored trajectory to a goal is the front.
+  QueueEdit LookAtUnknown(SimTimeNs t);
 
   // Degraded pose: brake (when moving), then hover where the vehicle stopped;
   // the front micro-action stays suspended. Flights in free-flight or approach

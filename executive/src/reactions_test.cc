@@ -172,6 +172,40 @@ TEST(UnknownSpace, SpeedBoundStopsTheVehicleBeforeUnobservedSpace) {
   EXPECT_LT((f.p() - f.action.args.pose.p).norm(), 0.15);
 }
 
+// The room is observed free but for a strip of unknown cubes beside the path
+// (0.2 to 0.3 m to its left at flight height, x in [3, 3.5]): the path's
+// centre line is free, the hull's section is not. The vehicle stops with the
+// hull's sphere short of the strip, turns to face it (unknown_ahead, reaction
+// look, yaw to the left) and flies on once the look has mapped it. A strip
+// the look leaves unknown (a surface the camera cannot map) is looked at once,
+// not again and again: the bound then lets go (unknown_stall).
+TEST(UnknownSpace, UnknownBesideThePathStopsTheHullAndIsLookedAt) {
+  for (const bool mapped_by_look : {true, false}) {
+    Flight f(true, {1, 2, 1}, {6, 2, 1});
+    Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+    Fill(&f.grid, {3.05, 2.25, 0.95}, {3.45, 2.25, 1.05}, mapping::CellState::kUnknown);
+    f.Start();
+    double max_x_before_look = 0.0;
+    f.Run(SecondsToNs(90), [&](SimTimeNs) {
+      if (f.Count("unknown_ahead") == 0) max_x_before_look = std::max(max_x_before_look, f.p().x());
+      if (mapped_by_look && f.Count("unknown_ahead") > 0)
+        Fill(&f.grid, {3.05, 2.25, 0.95}, {3.45, 2.25, 1.05}, mapping::CellState::kFree);
+    });
+    const double radius = PlanSupervisorOptions{}.vehicle_radius_m;
+    EXPECT_LE(max_x_before_look, 3.0 - radius + 0.1);
+    EXPECT_GT(max_x_before_look, 2.0);
+    EXPECT_EQ(f.Count("unknown_ahead"), 1);
+    double yaw_deg = 0.0;
+    for (const auto& e : f.log.events())
+      if (e.type == "unknown_ahead") yaw_deg = std::get<double>(*e.Find("yaw_deg"));
+    EXPECT_GT(yaw_deg, 10.0);  // to the left of the path (+y)
+    EXPECT_LT(yaw_deg, 90.0);
+    ASSERT_TRUE(f.result.has_value());
+    EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+    EXPECT_EQ(f.Count("unknown_stall"), mapped_by_look ? 0 : 1);
+  }
+}
+
 // A goal the map holds 0.05 m inside the planner's clearance of a wall (map
 // noise beside an inspection target) is moved to the nearest valid point
 // within the goal tolerance, and the flight arrives there; a goal deeper
@@ -208,7 +242,7 @@ TEST(UnknownSpace, NoEscapeIntoUnobservedSpace) {
   for (const bool corridor_only : {true, false}) {
     Flight f(true, {1, 2, 1}, {6, 2, 1});
     if (corridor_only) {
-      Fill(&f.grid, {0.05, 1.75, 0.75}, {7.95, 2.25, 1.25}, mapping::CellState::kFree);
+      Fill(&f.grid, {0.05, 1.25, 0.75}, {7.95, 2.75, 1.25}, mapping::CellState::kFree);
     } else {
       Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
     }

@@ -8,6 +8,7 @@
 
 #include "asv/core/pose.h"
 #include "asv/core/random.h"
+#include "asv/core/vehicle_body.h"
 #include "asv/planning/refine_rrt.h"
 #include "asv/planning/stop_condition.h"
 
@@ -210,6 +211,7 @@ void SupervisorContext::ClearTrajectory() {
   governor_t = -1;
   governor_stall_s = 0.0;
   governor_released = false;
+  look_at.reset();
   clearance_low = false;
 }
 
@@ -226,7 +228,39 @@ bool SupervisorContext::ClearOfUnknown(const Eigen::Vector3d& p) const {
   return grid->DistanceToUnknown(p, need + grid->resolution()) >= need;
 }
 
-double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m) const {
+namespace {
+
+// The first point of the hull's cross-section at `q` (across the unit
+// direction `d`) in an unknown cube, searched from the path outwards; see
+// FreeDistanceAhead.
+std::optional<Eigen::Vector3d> SectionUnknownPoint(const mapping::VoxelGrid& grid, const Eigen::Vector3d& q,
+                                                   const Eigen::Vector3d& d, double yaw_rad, double side_margin_m) {
+  const Eigen::Vector2d dh = d.head<2>();
+  const Eigen::Vector2d u = dh.norm() > 1e-6 ? Eigen::Vector2d(dh.normalized())
+                                             : Eigen::Vector2d(std::cos(yaw_rad), std::sin(yaw_rad));
+  const Eigen::Vector3d side(-u.y(), u.x(), 0.0);
+  const Eigen::Vector3d body = VehicleBodySize();
+  const double h = 0.5 * grid.resolution();
+  const double half_w = 0.5 * body.y() + side_margin_m;
+  // Strictly inside the body's height: a cube that only touches its top or
+  // bottom face is not in the way.
+  const double half_z = 0.5 * body.z() - 1e-3;
+  const int nw = static_cast<int>(std::ceil(half_w / h));
+  const int nz = std::max(1, static_cast<int>(std::ceil(half_z / h)));
+  for (int w = 0; w <= 2 * nw; ++w) {
+    const int iw = (w % 2 == 0) ? w / 2 : -(w + 1) / 2;  // 0, -1, 1, -2, 2, ...
+    for (int iz = -nz; iz <= nz; ++iz) {
+      const Eigen::Vector3d p = q + side * (half_w * iw / nw) + Eigen::Vector3d(0, 0, half_z * iz / nz);
+      if (grid.StateAt(p) == mapping::CellState::kUnknown) return p;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double side_margin_m,
+                                            Eigen::Vector3d* blocking) const {
   if (!traj) return std::numeric_limits<double>::infinity();
   const auto& knots = traj->Knots();
   const double skip = opt.vehicle_radius_m;
@@ -237,13 +271,17 @@ double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m) const {
   for (size_t i = static_cast<size_t>(TrajectorySegment(t)) + 1; i < knots.size() && s0 <= look_m; ++i) {
     const Eigen::Vector3d b = knots[i];
     const double len = (b - a).norm();
+    const Eigen::Vector3d dir = len > 1e-9 ? Eigen::Vector3d((b - a) / len) : Eigen::Vector3d::Zero();
     const int n = std::max(1, static_cast<int>(std::ceil(len / h)));
-    for (int k = 1; k <= n; ++k) {
+    for (int k = 1; k <= n && len > 1e-9; ++k) {
       const double s = s0 + len * k / n;
       if (s > look_m) break;
       const Eigen::Vector3d q = a + (b - a) * (static_cast<double>(k) / n);
       if ((q - origin).norm() < skip) continue;  // the hull's sphere where the trajectory began
-      if (grid->StateAt(q) == mapping::CellState::kUnknown) return std::max(0.0, s - skip);
+      if (auto u = SectionUnknownPoint(*grid, q, dir, last_ref.yaw_rad, side_margin_m)) {
+        if (blocking) *blocking = *u;
+        return std::max(0.0, s - skip);
+      }
     }
     s0 += len;
     a = b;

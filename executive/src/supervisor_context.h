@@ -86,6 +86,12 @@ struct SupervisorContext {
   SimTimeNs governor_t = -1;
   double governor_stall_s = 0.0;
   bool governor_released = false;
+  // The look reaction (ReactionController::LookAtUnknown): where the governor
+  // was held by unknown space it wants the camera to look, and how many looks
+  // the running macro-action has had.
+  std::optional<Eigen::Vector3d> look_at;
+  int unknown_looks = 0;
+  std::vector<Eigen::Vector3d> looked_at;  // this macro-action's look points
   bool clearance_low = false;  // the hull's clearance is below the segment's md
 
   VehicleState State() const { return vehicle->State(); }
@@ -145,11 +151,19 @@ struct SupervisorContext {
   bool ClearOfUnknown(const Eigen::Vector3d& p) const;
   // Observed-free distance ahead along the rest of the running trajectory
   // from the reference, metres: the arc length to the first sample (every
-  // half cube) in an unknown cube, less the vehicle radius, 0 when closer;
-  // samples inside the hull's sphere where the trajectory began (which a
-  // forward camera cannot have observed) are skipped; +inf when none lies
-  // within `look_m`.
-  double FreeDistanceAhead(SimTimeNs t, double look_m) const;
+  // half cube) whose hull cross-section holds an unknown cube, less the
+  // vehicle radius, 0 when closer; +inf when none lies within `look_m`.
+  // The cross-section at a sample is the body box's section across the
+  // direction of motion: its height (VehicleBodySize().z, strictly inside)
+  // times its width widened by `side_margin_m` on each side, turned to the
+  // segment's heading (the reference's yaw on a vertical segment); the box's
+  // length is covered by the sweep itself. Samples inside the hull's sphere
+  // where the trajectory began (which a forward camera cannot have observed)
+  // are skipped. `blocking`, when given, receives the first point found in an
+  // unknown cube (of the nearest section, from the path outwards).
+  // Cost: O(look_m / h * width / h * height / h) cube lookups, h half a cube.
+  double FreeDistanceAhead(SimTimeNs t, double look_m, double side_margin_m,
+                           Eigen::Vector3d* blocking = nullptr) const;
   // md of the running trajectory's segment now, negative when it has no constraints.
   double SegmentMinDistance(SimTimeNs t) const;
 };
