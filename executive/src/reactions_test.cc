@@ -206,6 +206,30 @@ TEST(UnknownSpace, UnknownBesideThePathStopsTheHullAndIsLookedAt) {
   }
 }
 
+// A start the planner refuses, between two walls 0.80 m apart (cube
+// centres): 0.30 m from one, 0.50 m from the other, where the planner needs
+// 0.367 m. A step along the distance field's gradient by the missing
+// clearance would land 0.33 m from the other wall, still refused; the back-off
+// goes to the nearest accepted start (the 6.6 cm band in the middle) and the
+// flight along the corridor succeeds.
+TEST(BackOff, RefusedStartBacksOffToTheNearestAcceptedOne) {
+  const Eigen::Vector3d start(1.05, 1.0, 1.0), goal(0.95, 3.0, 1.0);
+  Flight f(false, start, goal);
+  Fill(&f.grid, {1.35, 0.55, 0.05}, {1.35, 1.45, 2.95}, mapping::CellState::kObstacle);
+  Fill(&f.grid, {0.55, 0.55, 0.05}, {0.55, 1.45, 2.95}, mapping::CellState::kObstacle);
+  f.Start();
+  double max_x_after_back_off = 0.0;
+  f.Run(SecondsToNs(60), [&](SimTimeNs) {
+    if (f.Count("path_planned") > 0) max_x_after_back_off = std::max(max_x_after_back_off, f.p().x());
+  });
+  ASSERT_TRUE(f.result.has_value());
+  EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+  EXPECT_EQ(f.Count("back_off"), 1);
+  // Planned from inside the accepted band, 0.367 m or more from the east wall.
+  EXPECT_LE(max_x_after_back_off, 1.35 - PlanSupervisorOptions{}.vehicle_radius_m + 1e-6);
+  EXPECT_LT((f.p() - goal).norm(), 0.15);
+}
+
 // A goal the map holds 0.05 m inside the planner's clearance of a wall (map
 // noise beside an inspection target) is moved to the nearest valid point
 // within the goal tolerance, and the flight arrives there; a goal deeper

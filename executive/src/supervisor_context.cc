@@ -178,21 +178,39 @@ Result<Path> SupervisorContext::PlanPath(SimTimeNs t, const Waypoint& from, cons
   return r.path;
 }
 
-std::optional<Eigen::Vector3d> SupervisorContext::BackOffTarget(const Eigen::Vector3d& p) const {
-  const double need = checker->required_clearance();
-  const double d = map.DistanceToObstacle(p);
-  if (d >= need) return std::nullopt;
-  const double h = grid->resolution();
-  Eigen::Vector3d g;
-  for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector3d e = Eigen::Vector3d::Unit(i) * h;
-    g[i] = map.DistanceToObstacle(p + e) - map.DistanceToObstacle(p - e);
+bool SupervisorContext::BackOffSegmentClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const {
+  const double h = 0.5 * grid->resolution();
+  const double floor_m = std::min(map.DistanceToObstacle(p), opt.vehicle_radius_m);
+  const bool unknown = MapKeepsUnknown();
+  const int n = std::max(1, static_cast<int>(std::ceil((q - p).norm() / h)));
+  for (int k = 1; k <= n; ++k) {
+    const Eigen::Vector3d s = p + (q - p) * (static_cast<double>(k) / n);
+    if (map.DistanceToObstacle(s) < floor_m) return false;
+    if (unknown && grid->StateAt(s) == mapping::CellState::kUnknown) return false;
   }
-  if (g.norm() < 1e-9) return std::nullopt;
-  const double step = std::min(0.5, need - d + h);
-  Eigen::Vector3d q = p + g.normalized() * step;
-  q = q.cwiseMax(bounds.min).cwiseMin(bounds.max);
-  return q;
+  return true;
+}
+
+std::optional<Eigen::Vector3d> SupervisorContext::BackOffTarget(const Eigen::Vector3d& p) const {
+  if (checker->StateValid(p)) return std::nullopt;
+  const double h = 0.5 * grid->resolution();
+  const int n = static_cast<int>(std::round(kBackOffMaxM / h));
+  std::optional<Eigen::Vector3d> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int z = -n; z <= n; ++z) {
+    for (int y = -n; y <= n; ++y) {
+      for (int x = -n; x <= n; ++x) {
+        const Eigen::Vector3d off = Eigen::Vector3d(x, y, z) * h;
+        const double d = off.norm();
+        if (d > kBackOffMaxM + 1e-12 || d >= best_d || d < 1e-12) continue;
+        const Eigen::Vector3d q = p + off;
+        if (!bounds.Contains(q) || !checker->StateValid(q) || !BackOffSegmentClear(p, q)) continue;
+        best = q;
+        best_d = d;
+      }
+    }
+  }
+  return best;
 }
 
 bool SupervisorContext::FrontIsEscapeBeforePlan() const {

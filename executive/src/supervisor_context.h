@@ -124,12 +124,17 @@ struct SupervisorContext {
   // The valid point nearest to g within the options' goal tolerance (searched
   // on a grid of a sixth of it per axis, 13^3 points), nullopt when none.
   std::optional<Eigen::Vector3d> NearestValidGoal(const Eigen::Vector3d& g) const;
-  // Where to back off to when `p` is closer to an obstacle than the planner's
-  // clearance (a start the planner refuses): along the distance field's
-  // gradient (central differences over one cube) by the missing clearance
-  // plus one cube, at most 0.5 m, inside the bounds. nullopt when p is clear
-  // or the field gives no direction.
+  // Where to back off to when the planner refuses `p` as a start (closer to
+  // an obstacle than its clearance, after a reaction near an object): the
+  // nearest state the planner accepts within kBackOffMaxM, searched on a grid
+  // of half a cube (21^3 points, the nearest accepted one wins),
+  // reachable in a straight line along which the obstacle distance stays at
+  // least the smaller of p's and the vehicle radius and (in a map that keeps
+  // unknown space) no sample is in an unknown cube (BackOffSegmentClear).
+  // nullopt when p is a valid start or no such point exists.
+  static constexpr double kBackOffMaxM = 0.5;
   std::optional<Eigen::Vector3d> BackOffTarget(const Eigen::Vector3d& p) const;
+  bool BackOffSegmentClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const;
   // The front micro is an escape with the plan to the goal queued after it.
   bool FrontIsEscapeBeforePlan() const;
   // Index of the running trajectory's segment at the current time.
