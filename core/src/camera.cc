@@ -17,14 +17,20 @@ PinholeCamera PinholeCamera::FromHorizontalFov(int width, int height, double hfo
 }
 
 Status PinholeCamera::Validate() const {
-  if (!(width > 0 && height > 0)) {
-    return Status::InvalidInput(fmt::format("camera size must be positive, got {} x {}", width, height));
+  if (!(width > 0 && height > 0 && width <= kMaxImageSide && height <= kMaxImageSide)) {
+    return Status::InvalidInput(
+        fmt::format("camera size must be 1 to {} pixels a side, got {} x {}", kMaxImageSide, width, height));
   }
-  if (!(std::isfinite(fx) && std::isfinite(fy) && fx > 0 && fy > 0)) {
-    return Status::InvalidInput(fmt::format("camera focal lengths must be positive, got fx={} fy={}", fx, fy));
+  const double max_f = 1000.0 * width;
+  if (!(std::isfinite(fx) && std::isfinite(fy) && fx > 0 && fy > 0 && fx <= max_f && fy <= max_f)) {
+    return Status::InvalidInput(
+        fmt::format("camera focal lengths must be positive and at most {} px, got fx={} fy={}", max_f, fx, fy));
   }
-  if (!(std::isfinite(cx) && std::isfinite(cy))) {
-    return Status::InvalidInput("camera principal point is not finite");
+  if (!(std::isfinite(cx) && std::isfinite(cy) && std::abs(cx - 0.5 * width) <= 1.5 * width &&
+        std::abs(cy - 0.5 * height) <= 1.5 * height)) {
+    return Status::InvalidInput(fmt::format(
+        "camera principal point ({}, {}) is not finite or lies more than an image size outside the {} x {} image",
+        cx, cy, width, height));
   }
   return Status::Ok();
 }

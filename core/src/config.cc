@@ -5,6 +5,7 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include "asv/core/io.h"
@@ -32,6 +33,12 @@ struct ConfigState {
 }  // namespace internal
 
 namespace {
+// The largest magnitude of a number in a configuration file (metres, seconds,
+// degrees): far beyond any scenario, small enough that products stay finite.
+constexpr double kMaxConfigNumber = 1e9;
+// The deepest nesting of maps and lists a configuration file may have.
+constexpr int kMaxConfigDepth = 32;
+
 int LineOf(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
 std::string Join(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
@@ -47,8 +54,8 @@ bool Convert(const YAML::Node& n, double* out, std::string* why) {
     *why = "expected a number";
     return false;
   }
-  if (!std::isfinite(v)) {
-    *why = "expected a finite number";
+  if (!std::isfinite(v) || std::abs(v) > kMaxConfigNumber) {
+    *why = "expected a finite number of magnitude at most 1e9";
     return false;
   }
   *out = v;
@@ -93,7 +100,7 @@ bool Convert(const YAML::Node& n, std::vector<double>* out, std::string* why) {
   for (const auto& item : n) {
     double d;
     if (!Convert(item, &d, why)) {
-      *why = "expected a list of finite numbers";
+      *why = "expected a list of finite numbers of magnitude at most 1e9";
       return false;
     }
     v.push_back(d);
@@ -104,13 +111,38 @@ bool Convert(const YAML::Node& n, std::vector<double>* out, std::string* why) {
 template <>
 bool Convert(const YAML::Node& n, Eigen::Vector3d* out, std::string* why) {
   std::vector<double> v;
-  if (!Convert(n, &v, why) || v.size() != 3) {
+  if (!Convert(n, &v, why)) return false;
+  if (v.size() != 3) {
     *why = "expected a list of three numbers [x, y, z]";
     return false;
   }
   *out = Eigen::Vector3d(v[0], v[1], v[2]);
   return true;
 }
+// The first duplicate map key or too deep a nesting under `n`, as a message
+// "<line>: ..." (yaml-cpp keeps the first of two equal keys silently).
+std::string CheckStructure(const YAML::Node& n, const std::string& path, int depth) {
+  if (depth > kMaxConfigDepth) {
+    return fmt::format("{}: key '{}': nested deeper than {} levels", LineOf(n), path, kMaxConfigDepth);
+  }
+  if (n.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+      if (!kv.first.IsScalar()) return fmt::format("{}: a map key must be a plain name", LineOf(kv.first));
+      if (!seen.insert(key).second) return fmt::format("{}: duplicate key '{}'", LineOf(kv.first), Join(path, key));
+      std::string e = CheckStructure(kv.second, Join(path, key), depth + 1);
+      if (!e.empty()) return e;
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      std::string e = CheckStructure(n[i], fmt::format("{}[{}]", path, i), depth + 1);
+      if (!e.empty()) return e;
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 Result<ConfigDocument> ConfigDocument::Parse(const std::string& text, const std::string& name) {
@@ -118,11 +150,17 @@ Result<ConfigDocument> ConfigDocument::Parse(const std::string& text, const std:
   state->name = name;
   try {
     state->root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    return Status::InvalidInput(
+        fmt::format("{}:{}: malformed YAML: nested deeper than {} levels", name, e.mark.line + 1, e.depth()));
   } catch (const YAML::Exception& e) {
     return Status::InvalidInput(fmt::format("{}:{}: malformed YAML: {}", name, e.mark.line + 1, e.msg));
   }
   if (!state->root.IsMap()) {
     return Status::InvalidInput(fmt::format("{}: expected a YAML map at the top level", name));
+  }
+  if (std::string e = CheckStructure(state->root, "", 0); !e.empty()) {
+    return Status::InvalidInput(fmt::format("{}:{}", name, e));
   }
   return ConfigDocument(state);
 }

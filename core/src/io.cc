@@ -2,11 +2,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <system_error>
 
 #include <fmt/format.h>
+
+#include "asv/core/interrupt.h"
 
 namespace asv {
 
@@ -48,45 +51,119 @@ Result<std::string> ReadFile(const fs::path& path) {
   return ss.str();
 }
 
-Result<StagedDirectory> StagedDirectory::Create(const fs::path& final_path, bool replace_existing) {
-  fs::path abs = fs::absolute(final_path).lexically_normal();
-  if (abs.filename().empty()) abs = abs.parent_path();
-  std::error_code exists_ec;
-  if (!replace_existing && fs::symlink_status(abs, exists_ec).type() != fs::file_type::not_found && !exists_ec) {
-    return Status::InvalidInput(
-        fmt::format("{}: output folder exists; pass --force to replace it", final_path.string()));
+std::string SafeFileName(std::string_view text) {
+  constexpr std::size_t kMaxLength = 80;
+  std::string out;
+  for (char c : text) {
+    if (out.size() >= kMaxLength) break;
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+                    c == '_' || c == '.';
+    if (out.empty() && c == '.') continue;
+    out += ok ? c : '_';
   }
-  const fs::path staging = abs.parent_path() / ("." + abs.filename().string() + UniqueSuffix());
+  return out.empty() ? "unnamed" : out;
+}
+
+namespace {
+
+// The absolute, normal path with the symbolic links of its existing part
+// resolved; with `keep_last`, the last component is kept as it is (a symbolic
+// link there is the output itself, not its target).
+fs::path Resolved(const fs::path& p, bool keep_last = false) {
   std::error_code ec;
+  fs::path abs = fs::absolute(p, ec).lexically_normal();
+  if (!abs.empty() && abs.filename().empty()) abs = abs.parent_path();
+  if (keep_last && abs.has_parent_path() && abs != abs.root_path()) {
+    const fs::path parent = fs::weakly_canonical(abs.parent_path(), ec);
+    return ec ? abs : parent / abs.filename();
+  }
+  fs::path r = fs::weakly_canonical(abs, ec);
+  return ec ? abs : r;
+}
+
+// True when `inner` is `outer` or lies inside it (both resolved).
+bool IsWithin(const fs::path& inner, const fs::path& outer) {
+  const auto [o, i] = std::mismatch(outer.begin(), outer.end(), inner.begin(), inner.end());
+  return o == outer.end();
+}
+
+Status CheckOutputPath(const fs::path& final_path, const fs::path& abs, bool replace_existing,
+                       const std::vector<fs::path>& inputs) {
+  const std::string name = final_path.string();
+  std::error_code ec;
+  const fs::path cwd = Resolved(fs::current_path(ec));
+  if (abs == abs.root_path() || (!ec && IsWithin(cwd, abs))) {
+    return Status::InvalidInput(fmt::format(
+        "{}: output folder is the working folder, contains it or is the root; choose a new folder", name));
+  }
+  for (const fs::path& in : inputs) {
+    if (in.empty()) continue;
+    if (IsWithin(Resolved(in), abs) || IsWithin(Resolved(in, /*keep_last=*/true), abs)) {
+      return Status::InvalidInput(
+          fmt::format("{}: output folder would replace the input {}; choose another folder", name, in.string()));
+    }
+  }
+  const fs::file_status st = fs::symlink_status(abs, ec);
+  if (ec || st.type() == fs::file_type::not_found || replace_existing) return Status::Ok();
+  if (st.type() == fs::file_type::directory && fs::is_empty(abs, ec) && !ec) return Status::Ok();
+  return Status::InvalidInput(fmt::format("{}: output {} exists; pass --force to replace it", name,
+                                          st.type() == fs::file_type::directory ? "folder" : "path"));
+}
+
+}  // namespace
+
+Result<StagedDirectory> StagedDirectory::Create(const fs::path& final_path, bool replace_existing,
+                                                const std::vector<fs::path>& inputs) {
+  if (final_path.empty()) return Status::InvalidInput("output folder: empty path");
+  const fs::path abs = Resolved(final_path, /*keep_last=*/true);
+  ASV_RETURN_IF_ERROR(CheckOutputPath(final_path, abs, replace_existing, inputs));
+  const fs::path staging = abs.parent_path() / ("." + abs.filename().string() + UniqueSuffix());
+  // The outermost missing parent: removed again when the command fails.
+  fs::path created_root;
+  std::error_code ec;
+  for (fs::path p = abs.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    created_root = p;
+    if (p == p.parent_path()) break;
+  }
   fs::remove_all(staging, ec);
   fs::create_directories(staging, ec);
   if (ec || access(staging.c_str(), W_OK) != 0) {
+    const std::string why = ec ? ec.message() : "not writable";
     fs::remove_all(staging, ec);
-    return Status::IoError(fmt::format("{}: output folder cannot be created: {}", final_path.string(),
-                                       ec ? ec.message() : "not writable"));
+    RemoveCreatedParents(staging.parent_path(), created_root);
+    return Status::IoError(fmt::format("{}: output folder cannot be created: {}", final_path.string(), why));
   }
-  return StagedDirectory(staging, abs);
+  RegisterStagingFolder(staging, created_root);
+  return StagedDirectory(staging, abs, created_root);
 }
 
 StagedDirectory::StagedDirectory(StagedDirectory&& o) noexcept
-    : staging_(std::move(o.staging_)), final_(std::move(o.final_)), committed_(o.committed_) {
+    : staging_(std::move(o.staging_)),
+      final_(std::move(o.final_)),
+      created_root_(std::move(o.created_root_)),
+      committed_(o.committed_) {
   o.committed_ = true;  // the moved-from object owns nothing
 }
 
+void StagedDirectory::RemoveStaging() {
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+  RemoveCreatedParents(staging_.parent_path(), created_root_);
+  UnregisterStagingFolder(staging_);
+}
+
 StagedDirectory::~StagedDirectory() {
-  if (!committed_) {
-    std::error_code ec;
-    fs::remove_all(staging_, ec);
-  }
+  if (!committed_) RemoveStaging();
 }
 
 Status StagedDirectory::Commit() {
-  std::error_code ec;
-  if (fs::exists(final_, ec)) fs::remove_all(final_, ec);
+  std::error_code status_ec, ec;
+  if (fs::exists(fs::symlink_status(final_, status_ec))) fs::remove_all(final_, ec);
   if (ec) return Status::IoError(fmt::format("{}: cannot replace: {}", final_.string(), ec.message()));
   fs::rename(staging_, final_, ec);
   if (ec) return Status::IoError(fmt::format("{}: cannot move output into place: {}", final_.string(), ec.message()));
   committed_ = true;
+  UnregisterStagingFolder(staging_);
   return Status::Ok();
 }
 

@@ -14,6 +14,12 @@ namespace asv {
 
 namespace {
 
+// The shortest inspection line and scan step, m.
+constexpr double kMinLengthM = 1e-3;
+// Scenario bounds stay within this of the origin on every axis, m: the run's
+// map (0.10 m cubes) exports to OctoMap's 16-bit keys, +-3276.8 m.
+constexpr double kMaxBoundsM = 3000.0;
+
 bool ParseWaypointList(ConfigReader& r, const std::string& key, bool required, Waypoint* out) {
   std::vector<double> v;
   if (required) {
@@ -112,19 +118,32 @@ void ParseMission(ConfigReader r, MissionSpec* m) {
   ConfigReader line = r.Child("line");
   line.Optional("start", &m->line_start);
   line.Optional("end", &m->line_end);
+  if (m->task == TaskKind::kPhysicalInspect && !((m->line_end - m->line_start).norm() >= kMinLengthM)) {
+    line.Error("end", "the inspection line must be at least 1 mm long (line.start and line.end differ)");
+  }
   ConfigReader surf = r.Child("surface");
   surf.Optional("center", &m->surface_center);
   surf.Optional("normal", &m->surface_normal);
   surf.Optional("width_m", &m->surface_width_m);
   surf.Optional("height_m", &m->surface_height_m);
-  if (m->surface_normal.norm() > 1e-9) m->surface_normal.normalize();
+  if (m->surface_normal.norm() > 1e-9) {
+    m->surface_normal.normalize();
+  } else {
+    surf.Error("normal", "must be non-zero");
+  }
+  if (m->task == TaskKind::kVisualInspect && !(m->surface_width_m > 0 && m->surface_height_m > 0)) {
+    surf.Error("width_m", "a visual inspection needs a positive width_m and height_m");
+  }
+  if (m->surface_width_m < 0 || m->surface_height_m < 0) surf.Error("width_m", "width_m and height_m must be >= 0");
   r.Optional("standoff_m", &m->standoff_m);
   r.Optional("scan_step_m", &m->scan_step_m);
+  if (!(m->standoff_m > 0 && m->standoff_m <= 100)) r.Error("standoff_m", "must be in (0, 100] m");
+  if (!(m->scan_step_m >= kMinLengthM && m->scan_step_m <= 100)) r.Error("scan_step_m", "must be in [0.001, 100] m");
   ConfigReader speed = r.Child("speed");
   speed.Optional("min_mps", &m->speed_min_mps);
   speed.Optional("max_mps", &m->speed_max_mps);
-  if (!(m->speed_min_mps > 0 && m->speed_max_mps >= m->speed_min_mps)) {
-    speed.Error("max_mps", "speeds must satisfy 0 < min_mps <= max_mps");
+  if (!(m->speed_min_mps >= 0.01 && m->speed_max_mps >= m->speed_min_mps && m->speed_max_mps <= 10)) {
+    speed.Error("max_mps", "speeds must satisfy 0.01 <= min_mps <= max_mps <= 10 m/s");
   }
 }
 
@@ -142,6 +161,9 @@ Result<Scenario> ParseScenario(const std::string& text, const std::string& name)
   b.Required("max", &sc.bounds.max);
   if (root.Has("bounds") && !(sc.bounds.max.array() > sc.bounds.min.array()).all()) {
     b.Error("max", "bounds.max must exceed bounds.min on every axis");
+  }
+  if (sc.bounds.min.cwiseAbs().maxCoeff() > kMaxBoundsM || sc.bounds.max.cwiseAbs().maxCoeff() > kMaxBoundsM) {
+    b.Error("max", "bounds must lie within +-3000 m of the origin (the map's 0.10 m cubes export to OctoMap keys)");
   }
   ConfigReader light = root.Child("light");
   light.Optional("direction", &sc.light_direction);

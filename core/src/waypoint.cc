@@ -11,6 +11,9 @@
 namespace asv {
 
 namespace {
+// The largest coordinate (m) or yaw (degrees) a waypoint takes.
+constexpr double kMaxWaypointMagnitude = 1e6;
+
 Result<std::vector<double>> ParseNumbers(std::string_view text) {
   std::vector<double> out;
   std::string s(text);
@@ -23,10 +26,13 @@ Result<std::vector<double>> ParseNumbers(std::string_view text) {
       size_t used = 0;
       double v = std::stod(item, &used);
       while (used < item.size() && item[used] == ' ') ++used;
-      if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
+      if (used != item.size() || !std::isfinite(v) || std::abs(v) > kMaxWaypointMagnitude) {
+        throw std::invalid_argument(item);
+      }
       out.push_back(v);
     } catch (const std::exception&) {
-      return Status::InvalidInput(fmt::format("'{}' is not a finite number in '{}'", item, text));
+      return Status::InvalidInput(
+          fmt::format("'{}' is not a finite number of magnitude at most 1e6 in '{}'", item, text));
     }
     start = end + 1;
   }

@@ -11,6 +11,10 @@
 
 namespace asv {
 
+// The largest image side a camera may have, pixels (images are allocated from
+// it: 16384 x 16384 8-bit is 256 MB).
+inline constexpr int kMaxImageSide = 16384;
+
 struct PinholeCamera {
   double fx = 0.0, fy = 0.0;  // focal lengths, pixels
   double cx = 0.0, cy = 0.0;  // principal point, pixels
@@ -20,6 +24,9 @@ struct PinholeCamera {
   // the image centre, square pixels.
   static PinholeCamera FromHorizontalFov(int width, int height, double hfov_rad);
 
+  // Size in [1, kMaxImageSide] on each side; fx, fy positive, finite and at
+  // most 1000 times the image width (a field of view above 0.06 deg); the
+  // principal point finite and within one image size of the image.
   Status Validate() const;
   // Projects a point in camera frame; nullopt when it is not in front (z <= 1e-9).
   std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_C) const;

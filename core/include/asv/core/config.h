@@ -1,6 +1,9 @@
 // The YAML configuration loader (yaml-cpp), used only at the edge (app, scenario
 // loading). Every error names the file, the line and the key; a key that nobody
-// read is an error ("unknown key"), so typos never pass silently.
+// read is an error ("unknown key"), so typos never pass silently. Also refused
+// on Parse: a key given twice in one map (yaml-cpp would keep the first),
+// nesting deeper than 32 maps / lists; and on reading: numbers that are not
+// finite or larger than 1e9 in magnitude.
 //
 // Usage:
 //   auto doc = ConfigDocument::Load(path);          // or Parse(text, name)

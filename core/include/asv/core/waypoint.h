@@ -18,7 +18,8 @@ struct Waypoint {
 
 using Path = std::vector<Waypoint>;
 
-// Parses "x,y,z,yaw_deg" (yaw in degrees, as the command line takes it).
+// Parses "x,y,z,yaw_deg" (yaw in degrees, as the command line takes it); every
+// value finite and at most 1e6 in magnitude.
 Result<Waypoint> ParseWaypoint(std::string_view text);
 // Parses "x,y,z" (or with `allow_yaw`, optionally a fourth value in degrees).
 Result<Eigen::Vector3d> ParseVector3(std::string_view text);
