@@ -24,7 +24,7 @@ namespace asv::mapping {
 
 namespace {
 
-constexpr int kKeyOffset = 1 << 15;  // OctoMap's tree_max_val at depth 16
+constexpr int kKeyOffset = 1 << 15;  // OctoMap's tree_max_val at depth 16 (OctoMapExtentM)
 
 bool ToKey(const Eigen::Vector3i& ci, octomap::OcTreeKey* key) {
   for (int a = 0; a < 3; ++a) {
@@ -37,6 +37,8 @@ bool ToKey(const Eigen::Vector3i& ci, octomap::OcTreeKey* key) {
 std::string PathName(const std::filesystem::path& p) { return p.string(); }
 
 }  // namespace
+
+double OctoMapExtentM(double resolution_m) { return resolution_m * kKeyOffset; }
 
 Result<ExportStats> ExportOctoMapBinary(const VoxelGrid& grid, const std::filesystem::path& path) {
   octomap::OcTree tree(grid.resolution());
@@ -79,7 +81,9 @@ Result<ExportStats> ExportColorOctoMap(const VoxelGrid& grid, const std::filesys
     tree.setNodeColor(key, rgb[0], rgb[1], rgb[2]);
     ++(occupied ? st.occupied : st.free);
   });
-  tree.updateInnerOccupancy();
+  // ColorOcTree's updateInnerOccupancy dereferences the root unchecked: an
+  // empty tree (every cube skipped) would crash there.
+  if (tree.getRoot() != nullptr) tree.updateInnerOccupancy();
   std::ostringstream out;
   if (!tree.write(out)) return Status::IoError("cannot serialise the ColorOcTree for " + PathName(path));
   ASV_RETURN_IF_ERROR(WriteFileAtomic(path, out.str()));
@@ -165,137 +169,6 @@ Result<ImportStats> ImportOctoMapBinary(const std::filesystem::path& path, const
   grid->SetStates(fre, CellState::kFree);
   grid->SetStates(occ, CellState::kObstacle);  // obstacles win where leaves of both kinds share a cube
   return st;
-}
-
-namespace {
-
-Result<std::vector<Scan>> ReadPcd(const std::filesystem::path& path) {
-  pcl::PCLPointCloud2 blob;
-  pcl::PCDReader reader;
-  if (reader.read(path.string(), blob) < 0) {
-    return Status::InvalidInput(PathName(path) + ": cannot parse PCD (malformed or truncated)");
-  }
-  bool has[3] = {false, false, false};
-  for (const auto& f : blob.fields) {
-    if (f.name == "x") has[0] = true;
-    if (f.name == "y") has[1] = true;
-    if (f.name == "z") has[2] = true;
-  }
-  if (!has[0] || !has[1] || !has[2]) return Status::InvalidInput(PathName(path) + ": PCD has no x y z fields");
-  if (static_cast<std::size_t>(blob.width) * blob.height * blob.point_step > blob.data.size()) {
-    return Status::InvalidInput(PathName(path) + ": truncated PCD data");
-  }
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  pcl::fromPCLPointCloud2(blob, cloud);
-  Scan s;
-  s.points_W.reserve(cloud.size());
-  for (const auto& p : cloud.points) s.points_W.emplace_back(p.x, p.y, p.z);
-  return std::vector<Scan>{std::move(s)};
-}
-
-// octomap::ScanGraph binary, parsed here with every count checked against the
-// bytes left (liboctomap's own reader asserts on a truncated file). Layout, as
-// ScanGraph::writeBinary writes it: uint32 n_nodes, then per node: the scan
-// (uint32 n_points, per point uint32 3 + 3 doubles), the pose (uint32 3 + 3 doubles
-// translation, uint32 4 + 4 doubles quaternion w x y z), uint32 id; then edges.
-Result<std::vector<Scan>> ReadGraph(const std::filesystem::path& path) {
-  auto bytes = ReadFile(path);
-  if (!bytes.ok()) return bytes.status();
-  const std::string& b = *bytes;
-  std::size_t pos = 0;
-  const Status truncated = Status::InvalidInput(PathName(path) + ": truncated or not an OctoMap scan graph");
-  auto u32 = [&](std::uint32_t* v) {
-    if (b.size() - pos < 4) return false;
-    std::memcpy(v, b.data() + pos, 4);
-    pos += 4;
-    return true;
-  };
-  auto vec = [&](std::uint32_t dim, double* out) {
-    std::uint32_t d = 0;
-    if (!u32(&d) || d != dim || b.size() - pos < 8 * dim) return false;
-    std::memcpy(out, b.data() + pos, 8 * dim);
-    pos += 8 * dim;
-    return true;
-  };
-  std::uint32_t n_nodes = 0;
-  if (!u32(&n_nodes) || n_nodes == 0) return truncated;
-  std::vector<Scan> scans;
-  for (std::uint32_t k = 0; k < n_nodes; ++k) {
-    std::uint32_t n_pts = 0;
-    if (!u32(&n_pts) || (b.size() - pos) / 28 < n_pts) return truncated;
-    Scan s;
-    s.points_W.reserve(n_pts);
-    for (std::uint32_t i = 0; i < n_pts; ++i) {
-      double p[3];
-      if (!vec(3, p)) return truncated;
-      s.points_W.emplace_back(p[0], p[1], p[2]);
-    }
-    double t[3], q[4];
-    std::uint32_t id = 0;
-    if (!vec(3, t) || !vec(4, q) || !u32(&id)) return truncated;
-    const Eigen::Quaterniond R_W_S = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
-    const Eigen::Vector3d t_W_S(t[0], t[1], t[2]);
-    // The scan is in the sensor frame S; the node pose is T_W_S.
-    for (Eigen::Vector3d& p : s.points_W) p = R_W_S * p + t_W_S;
-    s.origin_W = t_W_S;
-    s.has_origin = true;
-    scans.push_back(std::move(s));
-  }
-  return scans;
-}
-
-Result<std::vector<Scan>> ReadText(const std::filesystem::path& path) {
-  auto text = ReadFile(path);
-  if (!text.ok()) return text.status();
-  std::vector<Scan> scans(1);
-  const std::string& t = *text;
-  std::size_t pos = 0;
-  int line = 0;
-  while (pos < t.size()) {
-    ++line;
-    std::size_t eol = t.find('\n', pos);
-    if (eol == std::string::npos) eol = t.size();
-    std::string l = t.substr(pos, eol - pos);
-    pos = eol + 1;
-    const std::size_t first = l.find_first_not_of(" \t\r");
-    if (first == std::string::npos || l[first] == '#') continue;
-    const char* c = l.c_str() + first;
-    const bool node = std::strncmp(c, "NODE", 4) == 0;
-    if (node) c += 4;
-    double v[3];
-    for (int k = 0; k < 3; ++k) {
-      char* e = nullptr;
-      v[k] = std::strtod(c, &e);
-      if (e == c) {
-        return Status::InvalidInput(PathName(path) + ":" + std::to_string(line) + ": expected " +
-                                    (node ? "NODE x y z roll pitch yaw" : "x y z"));
-      }
-      c = e;
-    }
-    if (node) {
-      if (!scans.back().points_W.empty() || scans.back().has_origin) scans.emplace_back();
-      scans.back().origin_W = Eigen::Vector3d(v[0], v[1], v[2]);
-      scans.back().has_origin = true;
-    } else {
-      scans.back().points_W.emplace_back(v[0], v[1], v[2]);
-    }
-  }
-  return scans;
-}
-
-}  // namespace
-
-Result<std::vector<Scan>> ReadCloudFile(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return Status::NotFound(PathName(path) + ": no such file");
-  if (std::filesystem::file_size(path, ec) == 0) return Status::InvalidInput(PathName(path) + ": empty file");
-  const std::string ext = path.extension().string();
-  Result<std::vector<Scan>> r = ext == ".pcd" ? ReadPcd(path) : ext == ".graph" ? ReadGraph(path) : ReadText(path);
-  if (!r.ok()) return r;
-  std::size_t n = 0;
-  for (const Scan& s : *r) n += s.points_W.size();
-  if (n == 0) return Status::InvalidInput(PathName(path) + ": no points");
-  return r;
 }
 
 Status CloudFilterOptions::Validate() const {

@@ -65,6 +65,14 @@ struct ImportStats {
 Result<ImportStats> ImportOctoMapBinary(const std::filesystem::path& path, const OctoMapImportOptions& options,
                                         VoxelGrid* grid);
 
+// The half-width of the cube of space OctoMap's 16-bit keys address at
+// `resolution_m`: 2^15 cubes each side of the origin (3276.8 m at 0.10 m).
+double OctoMapExtentM(double resolution_m);
+
+// The most points one cloud file may hold (all scans together): 20 million
+// (480 MB as Eigen::Vector3d). Larger files are refused before allocating.
+inline constexpr std::size_t kMaxCloudPoints = 20'000'000;
+
 // One scan of a cloud file: points in the world frame and the sensor origin.
 struct Scan {
   std::vector<Eigen::Vector3d> points_W;
@@ -74,11 +82,23 @@ struct Scan {
 // Reads a point cloud: .pcd (any PCL PCD encoding; x y z fields), .graph
 // (octomap::ScanGraph binary: each node's scan transformed by its pose, origin =
 // the pose's translation), anything else as text: one "x y z" per line (more
-// columns ignored, '#' comments), optionally "NODE x y z roll pitch yaw" lines
-// starting a new scan from that origin (OctoMap's log format). NaN / inf points
-// are kept (InsertPoints skips and counts them). Missing file: NotFound; a
-// truncated or malformed file: InvalidInput naming the file (and line).
+// numeric columns ignored, '#' comments), optionally "NODE x y z roll pitch yaw"
+// lines starting a new scan from that origin (OctoMap's log format). NaN / inf
+// points are kept (InsertPoints skips and counts them); a NaN / inf origin is an
+// error. A PCD header is checked before PCL reads the file: known entries only,
+// FIELDS / SIZE / TYPE / COUNT consistent, WIDTH x HEIGHT = POINTS at most
+// kMaxCloudPoints, DATA ascii / binary / binary_compressed with the bytes (or,
+// for ascii, the lines of numbers) the header promises. Missing file: NotFound;
+// a truncated or malformed file or more than kMaxCloudPoints points:
+// InvalidInput naming the file (and line).
 Result<std::vector<Scan>> ReadCloudFile(const std::filesystem::path& path);
+
+// Every scan origin (a scan without one: `default_origin_W`) and every finite
+// point inside OctoMapExtentM(resolution_m) of the world origin, less one cube,
+// so the map and its rays stay exportable. InvalidInput naming `file` (or
+// `origin_flag` for the default origin), the scan / point and the extent.
+Status CheckCloudExtent(const std::vector<Scan>& scans, const Eigen::Vector3d& default_origin_W,
+                        double resolution_m, const std::string& file, const std::string& origin_flag);
 
 // Optional PCL filtering of an incoming cloud (off by default).
 struct CloudFilterOptions {
