@@ -319,6 +319,11 @@ Result<std::vector<StampedName>> ReadImageCsv(const fs::path& csv) {
       return LineError(csv, line.number, fmt::format("'{}' is not a time stamp in nanoseconds", f[0]));
     }
     if (f[1].empty()) return LineError(csv, line.number, "empty file name");
+    // A bare file name in the list's data/ folder: never a path out of it.
+    if (f[1].find_first_of("/\\") != std::string_view::npos || f[1] == "." || f[1] == "..") {
+      return LineError(csv, line.number,
+                       fmt::format("'{}' is not a file name in data/ (no folders)", f[1].substr(0, 80)));
+    }
     if (!out.empty() && t <= out.back().t_ns) {
       return LineError(csv, line.number, "time stamps must increase");
     }

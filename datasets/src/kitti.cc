@@ -20,7 +20,7 @@ using internal::SplitLines;
 Result<KittiCalibration> ReadKittiCalibration(const fs::path& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return Status::NotFound(fmt::format("{}: file not found", path.string()));
-  auto text = ReadFile(path);
+  auto text = internal::ReadText(path);
   if (!text.ok()) return text.status();
   KittiCalibration calib;
   bool seen[4] = {false, false, false, false};
@@ -73,7 +73,7 @@ Result<StereoSequence> ReadKittiOdometry(const fs::path& sequence_dir, const fs:
   if (!fs::is_regular_file(times_path, ec)) {
     return Status::NotFound(fmt::format("{}: file not found", times_path.string()));
   }
-  auto times_text = ReadFile(times_path);
+  auto times_text = internal::ReadText(times_path);
   if (!times_text.ok()) return times_text.status();
   StereoSequence seq;
   seq.format = "kitti";
@@ -81,8 +81,10 @@ Result<StereoSequence> ReadKittiOdometry(const fs::path& sequence_dir, const fs:
   seq.rectified = true;
   for (const auto& line : SplitLines(*times_text, '#')) {
     double t = 0.0;
-    if (!internal::ParseDouble(line.text, &t) || t < 0) {
-      return LineError(times_path, line.number, fmt::format("'{}' is not a time in seconds", line.text));
+    if (!internal::ParseDouble(line.text, &t) || t < 0 || !FitsSimTime(t)) {
+      return LineError(times_path, line.number,
+                       fmt::format("'{}' is not a time in seconds (>= 0, within the nanosecond clock's range)",
+                                   line.text.substr(0, 40)));
     }
     const SimTimeNs t_ns = SecondsToNs(t);
     if (!seq.frames.empty() && t_ns <= seq.frames.back().t_ns) {

@@ -65,7 +65,7 @@ bool ParseDouble(std::string_view s, double* out) {
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   if (s.empty()) return false;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
-  return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(*out);
+  return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(*out) && std::abs(*out) <= kMaxTextNumber;
 }
 
 bool ParseInt64(std::string_view s, std::int64_t* out) {
@@ -84,7 +84,8 @@ Status ParseDoubles(const std::filesystem::path& file, int line,
   for (std::size_t i = 0; i < fields.size(); ++i) {
     if (!ParseDouble(fields[i], &(*out)[i])) {
       return LineError(file, line,
-                       fmt::format("column {}: '{}' is not a finite number", i + 1, fields[i]));
+                       fmt::format("column {}: '{}' is not a finite number of magnitude at most 1e15", i + 1,
+                                   fields[i].substr(0, 40)));
     }
   }
   return Status::Ok();
@@ -96,6 +97,11 @@ Result<std::string> ReadText(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     return Status::NotFound(fmt::format("{}: file not found", path.string()));
+  }
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxTextFileBytes) {
+    return Status::InvalidInput(fmt::format("{}: {} bytes; text files of at most {} bytes are read", path.string(),
+                                            bytes, kMaxTextFileBytes));
   }
   return ReadFile(path);
 }

@@ -25,7 +25,14 @@ std::vector<TextLine> SplitLines(std::string_view content, char comment_char);
 // Fields are trimmed.
 std::vector<std::string_view> SplitFields(std::string_view line, char sep);
 
-bool ParseDouble(std::string_view s, double* out);  // whole field, finite only
+// The largest magnitude of a number in a dataset text file: far beyond any
+// coordinate (m) or time stamp (s) a sequence holds, small enough that squares
+// and sums of them stay finite in the metrics.
+inline constexpr double kMaxTextNumber = 1e15;
+// The largest text file the readers take (1 GiB), checked before reading.
+inline constexpr std::uintmax_t kMaxTextFileBytes = 1ull << 30;
+
+bool ParseDouble(std::string_view s, double* out);  // whole field, finite, |v| <= kMaxTextNumber
 bool ParseInt64(std::string_view s, std::int64_t* out);
 
 // "<file>:<line>: <message>" as an InvalidInput status.
@@ -38,7 +45,8 @@ Status ParseDoubles(const std::filesystem::path& file, int line,
 // The shortest text that reads back as the same double (the writers' number format).
 std::string Num(double v);
 
-// The whole file; NotFound when it is not a regular file.
+// The whole file; NotFound when it is not a regular file, InvalidInput when it
+// is larger than kMaxTextFileBytes.
 Result<std::string> ReadText(const std::filesystem::path& path);
 
 }  // namespace asv::datasets::internal

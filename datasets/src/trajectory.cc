@@ -70,6 +70,9 @@ Result<Trajectory> ReadTumTrajectory(const fs::path& path) {
                        fmt::format("expected 8 values 't x y z qx qy qz qw', got {}", f.size()));
     }
     ASV_RETURN_IF_ERROR(ParseDoubles(path, line.number, f, &v));
+    if (!FitsSimTime(v[0])) {
+      return LineError(path, line.number, fmt::format("time {} s is beyond the nanosecond clock's range", v[0]));
+    }
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (std::abs(q.norm() - 1.0) > kQuatNormTolerance) {
       return LineError(path, line.number, fmt::format("quaternion norm {} is not 1", q.norm()));
