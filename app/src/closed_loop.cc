@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "asv/core/interrupt.h"
 #include "asv/core/io.h"
 #include "asv/core/pose.h"
 #include "asv/core/vehicle_body.h"
@@ -129,7 +130,7 @@ std::string TargetProblem(const Scenario& sc) {
 // The simulated time limit: the options', else from the mission's length at
 // its maximum speed, generously.
 double TimeLimitS(const ClosedLoopOptions& o) {
-  if (o.max_sim_time_s > 0) return o.max_sim_time_s;
+  if (o.max_sim_time_s > 0) return std::min(o.max_sim_time_s, kMaxSimTimeS);
   const MissionSpec& m = o.scenario.mission;
   double dist = (m.target.p - m.start.p).norm();
   if (m.task == TaskKind::kVisualInspect || m.task == TaskKind::kPhysicalInspect) {
@@ -138,7 +139,7 @@ double TimeLimitS(const ClosedLoopOptions& o) {
   }
   double max_t = 120.0 + 4.0 * dist / m.speed_max_mps;
   if (!o.commands.empty()) max_t += NsToSeconds(o.commands.back().t);
-  return max_t;
+  return std::min(max_t, kMaxSimTimeS);
 }
 
 // The map: the paper's inlier-count grid, 0.10 m cubes; initially free, or
@@ -230,6 +231,7 @@ class ClosedLoop {
   std::string last_pose_mode_;
   std::string stop_reason_;
   bool achieved_ = false;
+  bool interrupted_ = false;  // SIGINT / SIGTERM: stopped at a tick (asv/core/interrupt.h)
   StageSeconds stage_;
 };
 
@@ -454,6 +456,7 @@ Result<ClosedLoopResult> ClosedLoop::Run() {
     ExecutiveStage(t);
     WorldStage(t);
     if (MissionOver()) break;
+    if ((interrupted_ = InterruptRequested())) break;
     const auto x1 = Clock::now();
     stage_.executive += Seconds(x0, x1);
     world_->StepTo(t + kControlStepNs);
@@ -507,6 +510,7 @@ Result<ClosedLoopResult> ClosedLoop::Finish(SimTimeNs t, SimTimeNs t_end) {
   } else {
     rec.status = "failed: " + (stop_reason_.empty() ? std::string("mission not completed") : stop_reason_);
   }
+  if (interrupted_) rec.status = "interrupted";
   rec.n_events = log_.events().size();
   const PerceptionTimings& pt = perception_->timings();
   rec.stage_wall_s = {{"render", pt.render},
@@ -585,7 +589,7 @@ vision::VoPoseSourceOptions ClosedLoopVoOptions(const Scenario& sc, const Stereo
 
 Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& o) {
   ASV_RETURN_IF_ERROR(o.Validate());
-  auto staged = StagedDirectory::Create(o.out_dir, o.force);
+  auto staged = StagedDirectory::Create(o.out_dir, o.force, o.input_paths);
   if (!staged.ok()) return staged.status();
   ClosedLoop loop(o, std::move(*staged));
   ASV_RETURN_IF_ERROR(loop.Init());

@@ -42,6 +42,12 @@ std::string_view PoseModeName(PoseMode m);
 Result<PerceptionMode> ParsePerceptionMode(std::string_view text);
 Result<PoseMode> ParsePoseMode(std::string_view text);
 
+// The longest simulated run, s: --max-time, the times of a commands script and
+// the limit derived from the mission (TimeLimitS) are all bounded by it, so no
+// input makes a run go on for longer (at the vision loop's measured realtime
+// factor of about 4, 6 h simulated is at most 1.5 h wall-clock).
+inline constexpr double kMaxSimTimeS = 6 * 3600.0;
+
 struct ClosedLoopOptions {
   Scenario scenario;
   std::uint64_t seed = 1;
@@ -51,7 +57,10 @@ struct ClosedLoopOptions {
   bool interactive = false;  // read commands from stdin; paces the loop to real time
   std::filesystem::path out_dir;
   bool force = false;  // replace an existing out_dir (asv run --force)
-  double max_sim_time_s = 0.0;  // <= 0: from the mission (distance / min speed, bounded)
+  // Files the run reads (scenario, commands script): out_dir may never be or
+  // contain one of them (StagedDirectory::Create).
+  std::vector<std::filesystem::path> input_paths;
+  double max_sim_time_s = 0.0;  // <= 0: from the mission (distance / min speed, bounded); <= kMaxSimTimeS
   bool print = true;            // a line per macro-action, the summary table
   // Camera frames to keep (simulated seconds, ascending): at the first camera
   // tick at or after each time, the left image at the true body pose is kept in

@@ -13,6 +13,7 @@
 #include "asv/datasets/trajectory_metrics.h"
 #include "asv/mapping/map_io.h"
 #include "asv/mapping/voxel_grid.h"
+#include "json_text.h"
 
 namespace asv::app {
 
@@ -97,7 +98,7 @@ std::string EventsJsonl(const executive::EventLog& log) {
         else j[k] = x;
       }, v);
     }
-    out += j.dump() + "\n";
+    out += JsonText(j) + "\n";
   }
   return out;
 }
@@ -105,7 +106,7 @@ std::string EventsJsonl(const executive::EventLog& log) {
 Status WriteRunOutputs(const std::filesystem::path& dir, const Scenario& sc, const RunRecord& rec,
                        const executive::EventLog& log, const datasets::Trajectory& gt,
                        const datasets::Trajectory& est, const mapping::VoxelGrid& grid) {
-  ASV_RETURN_IF_ERROR(WriteFileAtomic(dir / "report.json", ReportJson(rec, gt, est).dump(2) + "\n"));
+  ASV_RETURN_IF_ERROR(WriteFileAtomic(dir / "report.json", JsonText(ReportJson(rec, gt, est), 2) + "\n"));
   ASV_RETURN_IF_ERROR(datasets::WriteTumTrajectory(dir / "trajectory_gt.tum", gt));
   ASV_RETURN_IF_ERROR(datasets::WriteTumTrajectory(dir / "trajectory_est.tum", est));
   ASV_RETURN_IF_ERROR(WriteFileAtomic(dir / "events.jsonl", EventsJsonl(log)));

@@ -10,6 +10,7 @@
 
 #include "asv/bench/map_bench.h"
 #include "command.h"
+#include "json_text.h"
 
 namespace asv::app {
 namespace {
@@ -44,7 +45,7 @@ int Run(const BenchMapArgs& a) {
   j["stride"] = a.stride;
   j["scene"] = a.scene;
   if (a.json) {
-    std::printf("%s\n", j.dump().c_str());
+    std::printf("%s\n", JsonText(j).c_str());
     return 0;
   }
   std::printf("voxel grid vs OctoMap, %s depth cloud, stride %d: %zu points, 0.1 m, rays to 10 m\n",

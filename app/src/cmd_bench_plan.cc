@@ -16,6 +16,7 @@
 #include "asv/bench/plan_bench.h"
 #include "asv/core/scenario_catalog.h"
 #include "command.h"
+#include "json_text.h"
 
 namespace asv::app {
 namespace {
@@ -70,7 +71,7 @@ int RunScenario(const BenchPlanArgs& a) {
   }
   j["comparison"] = cmp;
   if (a.json) {
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", JsonText(j, 2).c_str());
     return 0;
   }
   std::printf("%s: reference %.3f m (%.2f s); %d/%d exact\n", r->scenario.c_str(),
@@ -111,7 +112,7 @@ int RunMovingAi(const BenchPlanArgs& a) {
   }
   j["queries"] = qs;
   if (a.json) {
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", JsonText(j, 2).c_str());
   } else {
     std::printf("%s: %d queries, %d valid, %d exact; length/optimal median %.4f max %.4f min %.4f\n",
                 r->map.c_str(), static_cast<int>(r->queries.size()), r->valid, r->exact,

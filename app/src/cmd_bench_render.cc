@@ -10,6 +10,7 @@
 #include "asv/bench/render_bench.h"
 #include "asv/core/scenario_catalog.h"
 #include "command.h"
+#include "json_text.h"
 
 namespace asv::app {
 
@@ -35,7 +36,7 @@ void AddBenchRenderCommand(CLI::App& root, CommandTable& table) {
                           {"scenario", *scenario},         {"width", 752},
                           {"height", 480},                 {"target_pairs_per_s", target},
                           {"renderer", r->renderer}};
-      std::printf("%s\n", j.dump().c_str());
+      std::printf("%s\n", JsonText(j).c_str());
     } else {
       std::printf("render %s: %.1f stereo pairs/s with depth (%.2f ms per pair), %d llvmpipe thread(s), "
                   "%d pairs; target >= %.0f; %s\n",

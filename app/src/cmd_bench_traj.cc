@@ -7,6 +7,7 @@
 
 #include "asv/bench/traj_timing.h"
 #include "command.h"
+#include "json_text.h"
 
 namespace asv::app {
 
@@ -27,7 +28,7 @@ void AddBenchTrajCommand(CLI::App& root, CommandTable& table) {
                           {"repetitions", t.repetitions},
                           {"target_per_segment_us", 2.0},
                           {"target_waypoints20_us", 50.0}};
-      std::printf("%s\n", j.dump().c_str());
+      std::printf("%s\n", JsonText(j).c_str());
     } else {
       std::printf("quintic build: %.3f us per segment (target <= 2), %.2f us for 20 waypoints (target <= 50), "
                   "median of %d\n", t.per_segment_us, t.waypoints20_us, t.repetitions);

@@ -10,6 +10,7 @@
 
 #include "asv/bench/vo_bench.h"
 #include "command.h"
+#include "json_text.h"
 
 namespace asv::app {
 
@@ -54,7 +55,7 @@ void AddBenchVoCommand(CLI::App& root, CommandTable& table) {
     j["scenario"] = opt->scenario;
     j["renderer"] = r.renderer;
     if (*json) {
-      std::printf("%s\n", j.dump().c_str());
+      std::printf("%s\n", JsonText(j).c_str());
     } else {
       std::printf("vo step over %d frames of %s: median %.2f ms, p95 %.2f ms (features %.2f, matching %.2f, "
                   "egomotion %.2f, filter %.3f ms), inliers %.0f\n",

@@ -47,7 +47,7 @@ int RunCalibrate(const CalibrateArgs& a) {
   }
   // Everything is written into a staging folder and moved into place at the end,
   // so a failure leaves nothing behind.
-  auto staged = StagedDirectory::Create(a.out, a.force);
+  auto staged = StagedDirectory::Create(a.out, a.force, {a.list});
   if (!staged.ok()) return ReportStatus(cmd, staged.status());
   const std::filesystem::path root = staged->path();
   std::error_code ec;
@@ -85,7 +85,7 @@ void AddCalibrateCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--list", args->list, "OpenCV stereo_calib.xml image list (paths relative to it)")
       ->required();
   sub->add_option("--board", args->board, "inner corners WxH, e.g. 9x6")->required();
-  sub->add_option("--square", args->square_m, "square size in metres")->required();
+  sub->add_option("--square", args->square_m, "square size in metres")->required()->check(CLI::Range(1e-4, 10.0));
   sub->add_option("--out", args->out, "output folder (gets cam0/sensor.yaml, cam1/sensor.yaml)")
       ->required();
   sub->add_flag("--force", args->force, "replace an existing output folder");

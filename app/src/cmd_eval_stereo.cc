@@ -12,6 +12,7 @@
 #include "asv/vision/features.h"
 #include "asv/vision/stereo_matcher.h"
 #include "command.h"
+#include "json_text.h"
 
 namespace asv::app {
 namespace {
@@ -100,7 +101,7 @@ int RunEvalStereo(const EvalStereoArgs& a) {
   out["pct_bad_1px"] = stats->pct_bad_1px;
   out["pct_bad_2px"] = stats->pct_bad_2px;
   out["mean_abs_error_px"] = stats->mean_abs_error_px;
-  std::printf("%s\n", out.dump(2).c_str());
+  std::printf("%s\n", JsonText(out, 2).c_str());
   return 0;
 }
 
@@ -116,13 +117,16 @@ void AddEvalStereoCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--gt", args->gt, "ground-truth disparity image (value / scale, 0 = unknown)")
       ->required();
   sub->add_option("--gt-scale", args->gt_scale, "ground-truth scale (Middlebury 16/8/4, KITTI 256)")
-      ->required();
+      ->required()
+      ->check(CLI::Range(1e-3, 1e6));
   sub->add_option("--mask", args->mask, "evaluation mask: pixels with value 255 are counted");
   sub->add_option("--disparity", args->disparity, "dense disparity image to evaluate instead");
   sub->add_option("--disparity-scale", args->disparity_scale,
-                  "scale of --disparity (default: the ground truth's)");
+                  "scale of --disparity (default: the ground truth's)")
+      ->check(CLI::Range(0.0, 1e6));
   sub->add_option("--max-disparity", args->max_disparity_px,
-                  "sparse search range in pixels (default: from the ground truth)");
+                  "sparse search range in pixels (default: from the ground truth)")
+      ->check(CLI::Range(0.0, 4096.0));
   table.Add(sub, [args] { return RunEvalStereo(*args); });
 }
 

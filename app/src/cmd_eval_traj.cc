@@ -12,6 +12,7 @@
 #include "asv/datasets/trajectory.h"
 #include "asv/datasets/trajectory_metrics.h"
 #include "command.h"
+#include "json_text.h"
 
 namespace asv::app {
 
@@ -128,7 +129,7 @@ int RunEvalTraj(const EvalTrajArgs& a) {
   rpe["rot_deg"] = StatsJson(ev->rpe.rot_deg);
   rpe["trans_pct"] = StatsJson(ev->rpe.trans_pct);
   out["rpe"] = rpe;
-  std::printf("%s\n", out.dump(2).c_str());
+  std::printf("%s\n", JsonText(out, 2).c_str());
   return 0;
 }
 

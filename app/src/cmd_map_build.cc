@@ -15,6 +15,7 @@
 #include "asv/mapping/map_io.h"
 #include "asv/mapping/voxel_grid.h"
 #include "command.h"
+#include "json_text.h"
 
 namespace asv::app {
 namespace {
@@ -42,8 +43,8 @@ Result<Eigen::Vector3d> ParseVector(const std::string& s, const std::string& fla
   }
   std::istringstream in(t);
   std::string rest;
-  if (!(in >> v.x() >> v.y() >> v.z()) || (in >> rest) || !v.allFinite()) {
-    return Status::InvalidInput(flag + " expects x,y,z (three finite numbers), got '" + s + "'");
+  if (!(in >> v.x() >> v.y() >> v.z()) || (in >> rest) || !v.allFinite() || v.cwiseAbs().maxCoeff() > 1e9) {
+    return Status::InvalidInput(flag + " expects x,y,z (three finite numbers, |v| <= 1e9), got '" + s + "'");
   }
   return v;
 }
@@ -77,6 +78,14 @@ int Run(const MapBuildArgs& a) {
   }
   auto scans = mapping::ReadCloudFile(a.cloud);
   if (!scans.ok()) return ReportStatus(cmd, scans.status());
+  if (Status s = mapping::CheckCloudExtent(*scans, origin.value_or(Eigen::Vector3d::Zero()), o.resolution_m, a.cloud,
+                                           "--origin");
+      !s.ok()) {
+    return ReportStatus(cmd, s);
+  }
+  // Refused before the work: an existing output, or one that is the cloud itself.
+  auto staged = StagedDirectory::Create(a.out, a.force, {a.cloud});
+  if (!staged.ok()) return ReportStatus(cmd, staged.status());
 
   mapping::VoxelGrid grid(o);
   mapping::InsertStats total;
@@ -101,8 +110,6 @@ int Run(const MapBuildArgs& a) {
     insert_ms += st.time_ms;
   }
 
-  auto staged = StagedDirectory::Create(a.out, a.force);
-  if (!staged.ok()) return ReportStatus(cmd, staged.status());
   const auto& dir = staged->path();
   auto bt = mapping::ExportOctoMapBinary(grid, dir / "map.bt");
   if (!bt.ok()) return ReportStatus(cmd, bt.status());
@@ -132,9 +139,9 @@ int Run(const MapBuildArgs& a) {
   j["octomap_free"] = bt->free;
   j["octomap_skipped"] = bt->skipped + ot->skipped;
   j["cloud_pcd_points"] = *pcd;
-  if (Status s = WriteFileAtomic(dir / "stats.json", j.dump(2) + "\n"); !s.ok()) return ReportStatus(cmd, s);
+  if (Status s = WriteFileAtomic(dir / "stats.json", JsonText(j, 2) + "\n"); !s.ok()) return ReportStatus(cmd, s);
   if (Status s = staged->Commit(); !s.ok()) return ReportStatus(cmd, s);
-  std::printf("%s\n", j.dump().c_str());
+  std::printf("%s\n", JsonText(j).c_str());
   return 0;
 }
 
@@ -146,8 +153,10 @@ void AddMapBuildCommand(CLI::App& root, CommandTable& table) {
   auto a = std::make_shared<MapBuildArgs>();
   sub->add_option("--cloud", a->cloud, "point cloud: .pcd, OctoMap .graph, or x y z text")->required();
   sub->add_option("--origin", a->origin, "sensor origin x,y,z for files without one (default 0,0,0)");
-  sub->add_option("--resolution", a->resolution_m, "cube size, m")->capture_default_str();
-  sub->add_option("--max-range", a->max_range_m, "points farther from the origin are skipped, m")->capture_default_str();
+  sub->add_option("--resolution", a->resolution_m, "cube size, m")->capture_default_str()->check(CLI::Range(0.001, 100.0));
+  sub->add_option("--max-range", a->max_range_m, "points farther from the origin are skipped, m")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e5));
   sub->add_option("--out", a->out, "output folder")->required();
   sub->add_flag("--force", a->force, "replace an existing output folder");
   sub->add_option("--threshold", a->threshold,
@@ -156,8 +165,10 @@ void AddMapBuildCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--hover-guard", a->hover_guard_m, "hover guard, m (negative: off)")->capture_default_str();
   sub->add_option("--initial", a->initial, "state of unobserved space: unknown or free")->capture_default_str();
   sub->add_flag("--no-rays", a->no_rays, "endpoints only: no free-space ray clearing");
-  sub->add_option("--voxel-filter", a->voxel_filter_m, "PCL VoxelGrid leaf before insertion, m (0: off)");
-  sub->add_option("--outlier-k", a->outlier_k, "PCL StatisticalOutlierRemoval neighbours (0: off)");
+  sub->add_option("--voxel-filter", a->voxel_filter_m, "PCL VoxelGrid leaf before insertion, m (0: off)")
+      ->check(CLI::Range(0.0, 100.0));
+  sub->add_option("--outlier-k", a->outlier_k, "PCL StatisticalOutlierRemoval neighbours (0: off)")
+      ->check(CLI::Range(0, 1000));
   table.Add(sub, [a] { return Run(*a); });
 }
 

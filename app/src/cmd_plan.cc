@@ -21,6 +21,7 @@
 #include "asv/planning/scenario_map.h"
 #include "asv/planning/segment_constraints.h"
 #include "command.h"
+#include "json_text.h"
 
 namespace asv::app {
 namespace {
@@ -130,7 +131,7 @@ int RunPlan(const PlanArgs& args) {
     }
   }
   j["segment_constraints"] = cs;
-  const std::string text = j.dump(2) + "\n";
+  const std::string text = JsonText(j, 2) + "\n";
   std::fwrite(text.data(), 1, text.size(), stdout);
   switch (s.status) {
     case planning::SolveStatus::kExact: return 0;
@@ -148,7 +149,9 @@ void AddPlanCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("scenario", a->scenario, "scenario name or YAML path")->required();
   sub->add_option("--from", a->from, "start x,y,z,yaw_deg")->required();
   sub->add_option("--to", a->to, "goal x,y,z,yaw_deg")->required();
-  sub->add_option("--timeout", a->timeout_s, "planning time budget, s")->capture_default_str();
+  sub->add_option("--timeout", a->timeout_s, "planning time budget, s (at most 3600)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 3600.0));
   sub->add_option("--threshold", a->threshold, "stop once the path cost is below this");
   sub->add_option("--planner", a->planner,
                   "rrtconnect | ompl-rrtconnect | ompl-rrtstar | ompl-informedrrtstar | ompl-bitstar")
@@ -158,16 +161,20 @@ void AddPlanCommand(CLI::App& root, CommandTable& table) {
       ->capture_default_str();
   sub->add_flag("--forbid-unknown", a->forbid_unknown, "unknown cubes are invalid (default: cost)");
   sub->add_flag("--length-only", a->length_only, "cost = path length (other weights 0)");
-  sub->add_option("--resolution", a->resolution_m, "map cube size, m")->capture_default_str();
+  sub->add_option("--resolution", a->resolution_m, "map cube size, m")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 10.0));
   sub->add_option("--map", a->map_kind,
                   "auto | grid (rasterised VoxelGrid) | geometry (exact distances); auto uses the "
                   "grid up to 2e7 cubes")
       ->capture_default_str();
   sub->add_option("--max-pitch-deg", a->max_pitch_deg, "maximum segment pitch, degrees")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 90.0));
   sub->add_option("--max-yaw-change-deg", a->max_yaw_change_deg,
                   "maximum heading change between segments, degrees")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 360.0));
   table.Add(sub, [a] { return RunPlan(*a); });
 }
 

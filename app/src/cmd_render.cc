@@ -32,6 +32,10 @@ namespace asv::app {
 
 namespace {
 
+// The most frames one render writes (two 752 x 480 PNGs and a depth image
+// each, about 0.5 MB): 20,000 frames are 22 min of flight at 15 Hz, about 10 GB.
+constexpr int kMaxRenderFrames = 20000;
+
 struct RenderArgs {
   std::string scenario;
   std::string out;
@@ -70,7 +74,12 @@ Result<std::vector<Frame>> Poses(const Scenario& sc, const RenderArgs& a) {
   }
   render::FlightOptions fo;
   fo.rate_hz = a.rate_hz;
-  const int n = a.frames ? *a.frames : static_cast<int>(std::floor((a.duration_s ? *a.duration_s : 10.0) * a.rate_hz + 1e-9));
+  const double n_frames = a.frames ? *a.frames : std::floor((a.duration_s ? *a.duration_s : 10.0) * a.rate_hz + 1e-9);
+  if (n_frames > kMaxRenderFrames) {
+    return Status::InvalidInput(fmt::format("--duration {} s at {} Hz is {:.0f} frames; at most {} frames", *a.duration_s,
+                                            a.rate_hz, n_frames, kMaxRenderFrames));
+  }
+  const int n = static_cast<int>(n_frames);
   if (n < 1) return Status::InvalidInput(fmt::format("--duration {} s gives no frame at {} Hz", *a.duration_s, a.rate_hz));
   fo.duration_s = n / a.rate_hz;
   auto flight = render::DefaultFlight(sc, fo);
@@ -128,7 +137,10 @@ Status RunRender(const RenderArgs& a) {
   if (!poses.ok()) return poses.status();
   if (poses->empty()) return Status::InvalidInput("no frame to render");
 
-  auto staged = StagedDirectory::Create(a.out, a.force);
+  std::vector<std::filesystem::path> inputs = {a.trajectory};
+  std::error_code ec;
+  if (std::filesystem::exists(a.scenario, ec)) inputs.push_back(a.scenario);
+  auto staged = StagedDirectory::Create(a.out, a.force, inputs);
   if (!staged.ok()) return staged.status();
   auto renderer = render::StereoRenderer::Create(*sc, ro);
   if (!renderer.ok()) return renderer.status();
@@ -164,12 +176,13 @@ void AddRenderCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("scenario", args->scenario, "Scenario name (asv scenarios) or YAML file")->required();
   sub->add_option("--out", args->out, "Output folder (gets mav0/...)")->required();
   sub->add_flag("--force", args->force, "Replace an existing output folder");
-  auto* frames = sub->add_option("--frames", args->frames, "Number of frames (default: 10 s of flight)");
+  auto* frames = sub->add_option("--frames", args->frames, "Number of frames (default: 10 s of flight; at most 20000)")
+                     ->check(CLI::Range(1, kMaxRenderFrames));
   sub->add_option("--duration", args->duration_s, "Seconds of flight to render")->excludes(frames);
   sub->add_option("--trajectory", args->trajectory, "TUM body trajectory to render (t x y z qx qy qz qw)");
   sub->add_option("--seed", args->seed, "Seed of textures and image noise");
-  sub->add_option("--noise", args->noise, "Gaussian image noise, grey levels (default 0)");
-  sub->add_option("--threads", args->threads, "llvmpipe rasterizer threads (default 1)");
+  sub->add_option("--noise", args->noise, "Gaussian image noise, grey levels (default 0)")->check(CLI::Range(0.0, 255.0));
+  sub->add_option("--threads", args->threads, "llvmpipe rasterizer threads (default 1)")->check(CLI::Range(1, 64));
   sub->add_option("--rate", args->rate_hz, "Camera rate of the default flight, Hz (default 15)");
   sub->add_flag("--no-imu", args->no_imu, "Do not write mav0/imu0 (the simulated IMU of the default flight)");
   table.Add(sub, [args] { return ReportStatus("render", RunRender(*args)); });

@@ -8,7 +8,9 @@
 #include <memory>
 #include <string>
 
+#include "asv/core/io.h"
 #include "command.h"
+#include "json_text.h"
 #include "replay_pipeline.h"
 
 namespace asv::app {
@@ -24,7 +26,9 @@ void AddReplayCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--format", args->format, "euroc or kitti")->capture_default_str();
   sub->add_option("--out", args->out, "Output folder (default out/replay-<dataset name>)");
   sub->add_flag("--force", args->force, "Replace an existing output folder");
-  sub->add_option("--max-frames", args->max_frames, "Process at most N frames (0: all)")->capture_default_str();
+  sub->add_option("--max-frames", args->max_frames, "Process at most N frames (0: all)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--seed", args->seed, "Master seed (RANSAC streams derive from it)")->capture_default_str();
   sub->add_option("--window-keyframes", args->window_keyframes,
                   "Keyframes of the VO's sliding-window refinement (>= 2: on; 0: off; -1: the default, off)")
@@ -51,13 +55,11 @@ void AddReplayCommand(CLI::App& root, CommandTable& table) {
     if (a.out.empty()) {
       fs::path p = fs::path(a.dataset).lexically_normal();
       if (!p.has_filename()) p = p.parent_path();
-      a.out = (fs::path("out") / ("replay-" + p.filename().string())).string();
-      std::error_code ec;
-      fs::create_directories("out", ec);
+      a.out = (fs::path("out") / ("replay-" + SafeFileName(p.filename().string()))).string();
     }
     const ReplaySummary r = RunReplayPipeline(a);
     if (r.status != ReplayStatus::kCompleted) return ReportStatus("replay", r.error);
-    std::printf("%s\n", r.metrics.dump().c_str());
+    std::printf("%s\n", JsonText(r.metrics).c_str());
     return 0;
   });
 }

@@ -6,7 +6,12 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "asv/core/interrupt.h"
+#include "asv/core/io.h"
 #include "asv/core/scenario_catalog.h"
+#include "asv/core/time.h"
 #include "asv/executive/command_script.h"
 #include "asv/sim/sensor_faults.h"
 #include "closed_loop.h"
@@ -42,7 +47,8 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
   sub->add_flag("--interactive", args->interactive, "read user commands from standard input (real-time pacing)");
   sub->add_option("--perception", args->perception, "vision (default: the rendered stereo rig) or oracle");
   sub->add_option("--pose", args->pose, "vo or mocap (default: vo with vision, mocap with the oracle)");
-  sub->add_option("--max-time", args->max_time_s, "simulated time limit, s (default from the mission)");
+  sub->add_option("--max-time", args->max_time_s, "simulated time limit, s (default from the mission; at most 21600)")
+      ->check(CLI::Range(0.0, kMaxSimTimeS));
   sub->add_flag("--quiet", args->quiet, "no per-action lines or summary");
   sub->add_flag("--no-stereo-cloud", args->no_stereo_cloud,
                 "vision: map the VO inliers only (no block-matching mapping cloud)");
@@ -89,17 +95,31 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     if (!args->commands.empty()) {
       auto cmds = executive::LoadCommandScript(args->commands);
       if (!cmds.ok()) return ReportStatus("run", cmds.status());
+      for (const executive::UserCommand& c : *cmds) {
+        if (NsToSeconds(c.t) > kMaxSimTimeS) {
+          return ReportStatus("run", Status::InvalidInput(fmt::format(
+                                         "{}:{}: time {:.0f} s is beyond the longest simulated run ({:.0f} s)",
+                                         args->commands, c.line, NsToSeconds(c.t), kMaxSimTimeS)));
+        }
+      }
       o.commands = *cmds;
+      o.input_paths.push_back(args->commands);
     }
+    std::error_code ec;
+    if (std::filesystem::exists(args->scenario, ec)) o.input_paths.push_back(args->scenario);
     o.force = args->force;
-    o.out_dir = args->out.empty() ? std::filesystem::path("out") / (sc->name + "-" + std::to_string(args->seed))
-                                  : std::filesystem::path(args->out);
-    if (!o.out_dir.parent_path().empty()) {
-      std::error_code ec;
-      std::filesystem::create_directories(o.out_dir.parent_path(), ec);
-    }
+    // The scenario's name comes from a user's file: made a file name, never a path.
+    o.out_dir = args->out.empty()
+                    ? std::filesystem::path("out") / (SafeFileName(sc->name) + "-" + std::to_string(args->seed))
+                    : std::filesystem::path(args->out);
+    SetInterruptPolled(true);  // SIGINT / SIGTERM: the run stops at its next tick and writes its report
     auto r = RunClosedLoop(o);
+    SetInterruptPolled(false);
     if (!r.ok()) return ReportStatus("run", r.status());
+    if (InterruptRequested()) {
+      std::fprintf(stderr, "asv run: interrupted (report in %s)\n", r->out_dir.c_str());
+      return 1;
+    }
     if (r->status != MissionStatus::kSucceeded) {
       std::fprintf(stderr, "asv run: mission failed: %s (report in %s)\n", r->message.c_str(), r->out_dir.c_str());
       return 1;

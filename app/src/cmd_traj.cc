@@ -2,10 +2,13 @@
 // the trajectory supervisor's quintic references (planning/quintic_trajectory.h)
 // as CSV on stdout: t,x,y,z,vx,vy,vz,ax,ay,az,yaw,yaw_rate (SI units, yaw in
 // radians as the references carry it). Exit 2 on a malformed waypoint list.
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "asv/core/pose.h"
 #include "asv/planning/quintic_trajectory.h"
@@ -13,6 +16,11 @@
 
 namespace asv::app {
 namespace {
+
+// The most reference samples one call prints (about 100 bytes of CSV each).
+constexpr double kMaxSamples = 1e6;
+// The largest waypoint coordinate, m.
+constexpr double kMaxCoordinateM = 1e5;
 
 // Parses "x,y,z[,yaw_deg];x,y,z[,yaw_deg];..."; yaws are all given or none.
 Status ParseWaypoints(const std::string& text, std::vector<Eigen::Vector3d>* pts,
@@ -33,6 +41,12 @@ Status ParseWaypoints(const std::string& text, std::vector<Eigen::Vector3d>* pts
       } catch (const std::exception&) {
         return Status::InvalidInput("--waypoints: waypoint " + std::to_string(index) + " (\"" + item +
                                     "\"): \"" + num + "\" is not a number");
+      }
+    }
+    for (double x : v) {
+      if (!std::isfinite(x) || std::abs(x) > kMaxCoordinateM) {
+        return Status::InvalidInput("--waypoints: waypoint " + std::to_string(index) + " (\"" + item +
+                                    "\"): coordinates and yaw must be finite and at most 1e5 in magnitude");
       }
     }
     if (v.size() != 3 && v.size() != 4)
@@ -56,11 +70,18 @@ void AddTrajCommand(CLI::App& root, CommandTable& table) {
   auto opt = std::make_shared<planning::TrajectoryOptions>();
   sub->add_option("--waypoints", *waypoints, "\"x,y,z[,yaw_deg];x,y,z[,yaw_deg];...\" (metres, degrees)")
       ->required();
-  sub->add_option("--max-speed", opt->max_speed_mps, "speed limit of every segment, m/s")
-      ->capture_default_str();
-  sub->add_option("--max-acc", opt->max_acc_mps2, "acceleration limit, m/s^2")->capture_default_str();
-  sub->add_option("--max-yaw-rate", opt->max_yaw_rate, "yaw rate limit, rad/s")->capture_default_str();
-  sub->add_option("--rate", opt->sample_rate_hz, "reference rate, Hz")->capture_default_str();
+  sub->add_option("--max-speed", opt->max_speed_mps, "speed limit of every segment, m/s (0.001 to 100)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 100.0));
+  sub->add_option("--max-acc", opt->max_acc_mps2, "acceleration limit, m/s^2 (0.001 to 1000)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 1000.0));
+  sub->add_option("--max-yaw-rate", opt->max_yaw_rate, "yaw rate limit, rad/s (0.001 to 100)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 100.0));
+  sub->add_option("--rate", opt->sample_rate_hz, "reference rate, Hz (0.01 to 10000; at most 1e6 samples)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 10000.0));
   table.Add(sub, [waypoints, opt] {
     std::vector<Eigen::Vector3d> pts;
     std::vector<double> yaws;
@@ -68,6 +89,13 @@ void AddTrajCommand(CLI::App& root, CommandTable& table) {
     if (!st.ok()) return ReportStatus("traj", st);
     auto tr = planning::QuinticTrajectory::Build(pts, yaws, {}, *opt);
     if (!tr.ok()) return ReportStatus("traj", tr.status());
+    const double samples = tr->Duration() * opt->sample_rate_hz + 1;
+    if (!(samples <= kMaxSamples)) {
+      return ReportStatus("traj", Status::InvalidInput(fmt::format(
+                                      "--waypoints / --rate: the trajectory lasts {:.0f} s, {:.0f} samples at {} Hz; "
+                                      "at most {:.0f} (lower --rate or shorten the path)",
+                                      tr->Duration(), samples, opt->sample_rate_hz, kMaxSamples)));
+    }
     std::string out = "t,x,y,z,vx,vy,vz,ax,ay,az,yaw,yaw_rate\n";
     char line[320];
     for (const auto& s : tr->SampleAtRate(opt->sample_rate_hz)) {

@@ -20,6 +20,7 @@
 #include "asv/datasets/trajectory_metrics.h"
 #include "asv/vision/dataset_calibration.h"
 #include "asv/vision/rectification.h"
+#include "json_text.h"
 
 namespace asv::app {
 namespace {
@@ -69,6 +70,7 @@ struct FrameLoopOutput {
   std::vector<double> vo_ms, matches, inliers;
   std::map<std::string, int> status_counts;
   int skipped = 0, degraded = 0, inertial = 0, imu_samples = 0;
+  std::string first_read_error;  // the first frame that could not be read or rectified (names the file)
   std::string frames_csv = "# t_s,mode,degraded,features,circular_matches,reloc_matches,inliers,vo_ms,status\n";
 };
 
@@ -95,6 +97,7 @@ void RunFrames(const datasets::StereoSequence& seq, const vision::Rectifier& rec
       // The samples stay for the next frame that is read.
       spdlog::warn("asv replay: skipping frame {} (t = {} ns): {}", i, f.t_ns, ls.message());
       ++o->skipped;
+      if (o->first_read_error.empty()) o->first_read_error = ls.message();
       imu_i -= in.imu.size();
       continue;
     }
@@ -235,12 +238,22 @@ ReplaySummary RunReplayPipeline(const ReplayOptions& opt) {
   if (auto T0 = datasets::InterpolatePose(seq.ground_truth, seq.frames.front().t_ns)) vo_opt.T_W_B_initial = *T0;
   vision::VoPoseSource vo(rect.rig(), vo_opt);
 
-  auto staged_or = StagedDirectory::Create(opt.out, opt.force);
-  if (!staged_or.ok()) return Fail(ReplayStatus::kIoError, staged_or.status());
+  auto staged_or = StagedDirectory::Create(opt.out, opt.force, {opt.dataset});
+  if (!staged_or.ok()) {
+    return Fail(staged_or.status().code() == StatusCode::kInvalidInput ? ReplayStatus::kInvalidInput
+                                                                         : ReplayStatus::kIoError,
+                staged_or.status());
+  }
   StagedDirectory& staged = *staged_or;
 
   FrameLoopOutput o;
   RunFrames(seq, rect, imu, n_frames, &vo, &o);
+  if (o.est.empty() && !o.first_read_error.empty() && o.skipped == static_cast<int>(n_frames)) {
+    // Not one frame could be read: the dataset is bad input (exit 2), the first failure names its file.
+    return Fail(ReplayStatus::kInvalidInput,
+                Status::InvalidInput(fmt::format("{}: no frame could be read; the first: {}", opt.dataset,
+                                                 o.first_read_error)));
+  }
   if (o.est.empty()) {
     return Fail(ReplayStatus::kNoFrames, Status::Failed(fmt::format("{}: no frame could be read", opt.dataset)));
   }
@@ -271,7 +284,7 @@ ReplaySummary RunReplayPipeline(const ReplayOptions& opt) {
 
   const fs::path dir = staged.path();
   Status ws = WriteFileAtomic(dir / "trajectory.tum", datasets::FormatTumTrajectory(o.est));
-  if (ws.ok()) ws = WriteFileAtomic(dir / "metrics.json", m.dump(2) + "\n");
+  if (ws.ok()) ws = WriteFileAtomic(dir / "metrics.json", JsonText(m, 2) + "\n");
   if (ws.ok()) ws = WriteFileAtomic(dir / "frames.csv", o.frames_csv);
   if (ws.ok()) ws = WriteFileAtomic(dir / "cloud.pcd", FormatPcd(o.cloud));
   if (ws.ok()) ws = staged.Commit();
