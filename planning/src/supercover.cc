@@ -38,9 +38,10 @@ Result<OccupancyVoxels> LoadMovingAiMap(const std::filesystem::path& path) {
       std::string word;
       int x = 0, y = 0, z = 0;
       if (!(ss >> word >> x >> y >> z) || word != "voxel" || x <= 0 || y <= 0 || z <= 0 ||
-          static_cast<std::int64_t>(x) * y * z > (std::int64_t{1} << 31)) {
+          static_cast<std::int64_t>(x) * y * z > kMaxMovingAiVoxels) {
         return Status::InvalidInput(fmt::format(
-            "{}:{}: expected the header 'voxel X Y Z' with positive sizes", path.string(), line_no));
+            "{}:{}: expected the header 'voxel X Y Z' with positive sizes, at most {} voxels in all", path.string(),
+            line_no, kMaxMovingAiVoxels));
       }
       grid.emplace(x, y, z);
       continue;

@@ -43,8 +43,12 @@ class OccupancyVoxels {
   std::vector<std::uint8_t> blocked_;
 };
 
+// The most voxels a Moving AI map may declare (one byte each: 256 MB); the
+// benchmark's largest maps are well below it. Checked before allocating.
+inline constexpr std::int64_t kMaxMovingAiVoxels = std::int64_t{1} << 28;
+
 // Parses a Moving AI .3dmap ("voxel X Y Z" then one "x y z" blocked voxel a line).
-// Errors name the file and line.
+// Errors name the file and line; X * Y * Z above kMaxMovingAiVoxels is one.
 Result<OccupancyVoxels> LoadMovingAiMap(const std::filesystem::path& path);
 
 struct MovingAiQuery {
