@@ -16,6 +16,17 @@ option(ASV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(ASV_BUILD_TESTS "Build the unit and integration tests" ON)
 option(ASV_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ASV_USE_CCACHE "Compile through ccache when it is installed" ON)
+option(ASV_WERROR "Treat compiler warnings as errors" ON)
+# The libFuzzer targets of tests/fuzz (clang only; `make fuzz`, scripts/fuzz.sh):
+# everything compiles with -fsanitize=fuzzer-no-link and ASan + UBSan.
+option(ASV_FUZZ "Build the libFuzzer targets (tests/fuzz) with clang, ASan and UBSan" OFF)
+if(ASV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ASV_FUZZ needs clang (CXX=clang++-14)")
+  endif()
+  set(ASV_SANITIZE ON CACHE BOOL "" FORCE)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # ccache as the compiler launcher, unless one was given (-DCMAKE_CXX_COMPILER_LAUNCHER=...).
 if(ASV_USE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
@@ -48,6 +59,9 @@ add_subdirectory(bench)
 add_subdirectory(app)
 if(ASV_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
   add_subdirectory(tests)
+endif()
+if(ASV_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(ASV_BUILD_TESTS)
   # File and function size limits of the module sources (scripts/check-sizes.sh).

@@ -5,7 +5,9 @@ BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build test test-fast demo bench clean sanitize
+FUZZ_SECONDS ?= 60
+
+.PHONY: deps configure build test test-fast demo bench clean sanitize sanitize-ci fuzz fuzz-replay
 
 deps:
 	bash scripts/install-deps.sh
@@ -30,6 +32,20 @@ bench: build
 
 sanitize:
 	LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp $(MAKE) test BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DASV_SANITIZE=ON
+
+# The CI subset under ASan + UBSan (build-asan/): asv and the core, datasets and
+# mapping unit tests, the hostile-input and command-line tests (scripts/sanitize-ci.sh).
+sanitize-ci: deps
+	bash scripts/sanitize-ci.sh
+
+# libFuzzer targets (clang-14, ASan + UBSan, build-fuzz/): each parser's target for
+# FUZZ_SECONDS on its corpus in tests/fuzz/corpus/<target>/ (scripts/fuzz.sh).
+fuzz: deps
+	bash scripts/fuzz.sh $(FUZZ_SECONDS)
+
+# Every corpus file through every fuzz target once (CI).
+fuzz-replay: deps
+	bash scripts/fuzz.sh --replay
 
 clean:
 	rm -rf $(BUILD_DIR)

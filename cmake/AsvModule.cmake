@@ -5,7 +5,15 @@
 # Project code builds with warnings as errors.
 
 # -Wno-restrict: GCC 12 false positives in std::string (GCC bug 105651).
-set(ASV_WARNINGS -Wall -Wextra -Wpedantic -Werror -Wno-error=deprecated-declarations -Wno-restrict)
+# ASV_WERROR=OFF (the fuzz build with clang, whose warnings differ) keeps them warnings.
+set(ASV_WARNINGS -Wall -Wextra -Wpedantic)
+if(ASV_WERROR)
+  list(APPEND ASV_WARNINGS -Werror)
+endif()
+list(APPEND ASV_WARNINGS -Wno-error=deprecated-declarations)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND ASV_WARNINGS -Wno-restrict)
+endif()
 
 function(asv_apply_flags target)
   target_compile_options(${target} PRIVATE ${ASV_WARNINGS})

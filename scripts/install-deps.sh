@@ -10,6 +10,7 @@ PACKAGES=(
   libosmesa6-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
+  clang-14 libfuzzer-14-dev
 )
 
 missing=()
