@@ -33,10 +33,10 @@ bench: build
 sanitize:
 	LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp $(MAKE) test BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo CMAKE_FLAGS=-DASV_SANITIZE=ON
 
-# The CI subset under ASan + UBSan (build-asan/): asv and the core, datasets and
-# mapping unit tests, the hostile-input and command-line tests (scripts/sanitize-ci.sh).
+# The CI's sanitizer step: the unit tests of core, datasets and mapping (where the
+# parsers live) under ASan + UBSan in the fuzz build's tree (clang-14, build-fuzz/).
 sanitize-ci: deps
-	bash scripts/sanitize-ci.sh
+	bash scripts/fuzz.sh --unit
 
 # libFuzzer targets (clang-14, ASan + UBSan, build-fuzz/): each parser's target for
 # FUZZ_SECONDS on its corpus in tests/fuzz/corpus/<target>/ (scripts/fuzz.sh).

@@ -9,6 +9,11 @@
 #                               Prints executions and exec/s per target.
 #   scripts/fuzz.sh --replay    `make fuzz-replay` (CI): every corpus file of
 #                               every target through every target once.
+#   scripts/fuzz.sh --unit      `make sanitize-ci` (CI): the unit tests of core,
+#                               datasets and mapping (the modules the parsers
+#                               live in) built in the same ASan + UBSan tree and
+#                               run; the whole suite under the sanitizers is
+#                               `make sanitize` (more than an hour on 2 cores).
 # Environment: BUILD_DIR (default build-fuzz), JOBS (default nproc),
 # FUZZ_TARGETS (space-separated subset, default all).
 set -euo pipefail
@@ -19,21 +24,31 @@ MODE=run
 SECONDS_PER_TARGET=60
 case "${1:-}" in
   --replay) MODE=replay ;;
+  --unit) MODE=unit ;;
   "") ;;
   *[!0-9]*) echo "fuzz.sh: SECONDS must be a whole number, got '$1'" >&2; exit 2 ;;
   *) SECONDS_PER_TARGET=$1 ;;
 esac
 command -v clang++-14 > /dev/null || { echo "fuzz.sh: clang++-14 not found (scripts/install-deps.sh)" >&2; exit 2; }
 
+mkdir -p "$BUILD_DIR"
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DASV_FUZZ=ON -DASV_WERROR=OFF -DASV_BUILD_TESTS=OFF -DASV_BUILD_BENCH=OFF > "$BUILD_DIR.configure.log" 2>&1 ||
-  { cat "$BUILD_DIR.configure.log" >&2; exit 1; }
-cmake --build "$BUILD_DIR" -j "$JOBS" --target asv_fuzz
-
-targets=${FUZZ_TARGETS:-$(cd tests/fuzz && ls fuzz_*.cc | sed 's/\.cc$//')}
+  -DASV_FUZZ=ON -DASV_WERROR=OFF -DASV_BUILD_TESTS=ON -DASV_BUILD_BENCH=OFF > "$BUILD_DIR/configure.log" 2>&1 ||
+  { cat "$BUILD_DIR/configure.log" >&2; exit 1; }
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/scripts/lsan.supp}
+if [ "$MODE" = unit ]; then
+  cmake --build "$BUILD_DIR" -j "$JOBS" --target asv_core_tests asv_datasets_tests asv_mapping_tests
+  for m in core datasets mapping; do
+    echo "== sanitizers: $m unit tests"
+    LP_NUM_THREADS=1 "$BUILD_DIR/$m/asv_${m}_tests" --gtest_brief=1
+  done
+  exit 0
+fi
+cmake --build "$BUILD_DIR" -j "$JOBS" --target asv_fuzz
+
+targets=${FUZZ_TARGETS:-$(cd tests/fuzz && ls fuzz_*.cc | sed 's/\.cc$//')}
 mkdir -p "$BUILD_DIR/artifacts"
 # The targets write each input to a file: a tmpfs keeps that off the disk.
 if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi

@@ -212,6 +212,26 @@ TEST(HostileCli, ScenarioNamesBecomeOneFileNameUnderOut) {
   EXPECT_FALSE(fs::exists("/tmp/asv_hostile_absolute-3"));
 }
 
+// A binary PGM (OpenCV reads it) of w x h pixels, all `value`.
+std::string Pgm(int w, int h, char value) {
+  return "P5\n" + std::to_string(w) + " " + std::to_string(h) + "\n255\n" + std::string(w * h, value);
+}
+
+TEST(HostileCli, StereoTruthWithoutKnownPixelsOrAMismatchedMaskNamesTheRightFile) {
+  Sandbox box("stereo");
+  box.Write("zero.pgm", Pgm(16, 8, 0));
+  box.Write("gt.pgm", Pgm(16, 8, 20));
+  box.Write("small_mask.pgm", Pgm(8, 8, static_cast<char>(255)));
+  box.Write("empty_mask.pgm", Pgm(16, 8, 0));
+  ExpectRefused(box, "eval stereo --disparity gt.pgm --gt zero.pgm --gt-scale 4", {"zero.pgm", "no pixel"});
+  ExpectRefused(box, "eval stereo --disparity gt.pgm --gt gt.pgm --gt-scale 4 --mask small_mask.pgm",
+                {"mask small_mask.pgm", "8 x 8", "gt.pgm is 16 x 8"});
+  ExpectRefused(box, "eval stereo --disparity gt.pgm --gt gt.pgm --gt-scale 4 --mask empty_mask.pgm",
+                {"gt.pgm", "inside the mask"});
+  const CliResult ok = RunAsv("eval stereo --disparity gt.pgm --gt gt.pgm --gt-scale 4");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output();
+}
+
 TEST(HostileCli, DatasetsThatCannotBeReadAreBadInputNamingTheFile) {
   Sandbox box("datasets");
   const fs::path src = fs::path(ASV_SHARED_DATA_DIR) / "euroc" / "V1_01_first10" / "mav0";

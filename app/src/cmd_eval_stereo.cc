@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <string>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -45,7 +46,23 @@ int RunEvalStereo(const EvalStereoArgs& a) {
   if (!a.mask.empty()) {
     auto mask = ReadImage(a.mask, cv::IMREAD_GRAYSCALE, "mask");
     if (!mask.ok()) return ReportStatus(cmd, mask.status());
+    if (mask->size() != gt->size()) {
+      return ReportStatus(cmd, Status::InvalidInput(fmt::format("mask {}: {} x {} pixels, the ground truth {} is {} x {}",
+                                                                a.mask, mask->cols, mask->rows, a.gt, gt->cols,
+                                                                gt->rows)));
+    }
     truth.mask = *mask;
+  }
+  // Pixels with a true disparity (0 = unknown) that the mask counts: none is bad input.
+  cv::Mat known;
+  if (gt->channels() == 1) {
+    known = *gt != 0;
+    if (!truth.mask.empty()) known &= truth.mask == 255;
+  }
+  if (known.empty() || cv::countNonZero(known) == 0) {
+    return ReportStatus(cmd, Status::InvalidInput(a.gt + ": no pixel has a ground-truth disparity" +
+                                                  std::string(truth.mask.empty() ? "" : " inside the mask") +
+                                                  " (0 means unknown), or the image is not one channel"));
   }
   if (Status s = truth.Validate(); !s.ok()) {
     return ReportStatus(cmd, Status::InvalidInput(a.gt + ": " + s.message()));
