@@ -3,6 +3,7 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -149,7 +150,7 @@ Result<PcdHeader> ParsePcdHeader(const std::filesystem::path& path, const std::s
     if (t[0] == "DATA") {
       if (t.size() != 2) st = LineError(path, line, "DATA needs one of ascii, binary, binary_compressed");
       h.data = t.size() > 1 ? std::string(t[1]) : "";
-      h.data_offset = next;
+      h.data_offset = std::min(next, b.size());  // a DATA line without a newline ends the file
       h.data_line = line;
       return false;
     }
@@ -205,7 +206,8 @@ Status ReadPcdAscii(const std::filesystem::path& path, const std::string& b, con
   AxisLayout(h, offset, column, size);
   std::size_t columns = 0;
   for (std::uint64_t c : h.count) columns += c;
-  s->points_W.reserve(h.points);
+  // A point takes at least two bytes of text ("0\n"): reserve no more than the file can hold.
+  s->points_W.reserve(std::min<std::uint64_t>(h.points, (b.size() - h.data_offset) / 2));
   Status st = Status::Ok();
   ForEachLine(b, h.data_offset, h.data_line + 1, [&](int line, std::string_view l, std::size_t) {
     const auto t = Tokens(l);

@@ -86,6 +86,10 @@ TEST(ReadCloudFile, RefusesPcdHeadersThatLieAboutTheirSizeBeforeAllocating) {
   EXPECT_NE(Refusal("morse.pcd", kHead + "WIDTH 1\nDATA morse\n").find("morse.pcd:7"), std::string::npos);
   EXPECT_NE(Refusal("junk.pcd", "%%%\n@@@ ###\n").find("junk.pcd:1"), std::string::npos);
   EXPECT_NE(Refusal("nodata.pcd", kHead + "WIDTH 1\n").find("no DATA"), std::string::npos);
+  // DATA as the file's last line, without a newline: no data follows.
+  EXPECT_NE(Refusal("eof.pcd", kHead + "WIDTH 4\nDATA binary").find("truncated"), std::string::npos);
+  EXPECT_NE(Refusal("eofz.pcd", kHead + "WIDTH 4\nDATA binary_compressed").find("compressed"), std::string::npos);
+  EXPECT_NE(Refusal("eofa.pcd", kHead + "WIDTH 4\nDATA ascii").find("truncated"), std::string::npos);
   EXPECT_NE(Refusal("noxyz.pcd", "FIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n").find("x y z"),
             std::string::npos);
   EXPECT_NE(Refusal("size3.pcd", "FIELDS x y z\nSIZE 3 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n").find("SIZE"),
