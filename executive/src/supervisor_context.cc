@@ -119,10 +119,14 @@ planning::TrajectoryStart SupervisorContext::CurrentStart(bool from_motion) cons
   return s;
 }
 
-std::optional<Eigen::Vector3d> SupervisorContext::NearestValidGoal(const Eigen::Vector3d& g) const {
-  const double tol = opt.goal_tolerance_m;
-  const int n = 6;  // steps of tol / 6 per axis
-  const double step = tol / n;
+namespace {
+
+// The point p + (x, y, z) * step nearest to p, |x|, |y|, |z| <= n and within
+// n * step of p, for which accept(q) holds (z outermost, then y, then x; ties
+// go to the first); nullopt when none. (2n + 1)^3 candidates.
+template <typename Accept>
+std::optional<Eigen::Vector3d> NearestOnLattice(const Eigen::Vector3d& p, int n, double step, Accept&& accept) {
+  const double radius = n * step;
   std::optional<Eigen::Vector3d> best;
   double best_d = std::numeric_limits<double>::infinity();
   for (int z = -n; z <= n; ++z) {
@@ -130,14 +134,22 @@ std::optional<Eigen::Vector3d> SupervisorContext::NearestValidGoal(const Eigen::
       for (int x = -n; x <= n; ++x) {
         const Eigen::Vector3d off = Eigen::Vector3d(x, y, z) * step;
         const double d = off.norm();
-        if (d > tol + 1e-12 || d >= best_d) continue;
-        if (!checker->StateValid(g + off)) continue;
-        best = g + off;
+        if (d > radius + 1e-12 || d >= best_d) continue;
+        if (!accept(p + off)) continue;
+        best = p + off;
         best_d = d;
       }
     }
   }
   return best;
+}
+
+}  // namespace
+
+std::optional<Eigen::Vector3d> SupervisorContext::NearestValidGoal(const Eigen::Vector3d& g) const {
+  const int n = 6;  // steps of the tolerance / 6 per axis
+  return NearestOnLattice(g, n, opt.goal_tolerance_m / n,
+                          [this](const Eigen::Vector3d& q) { return checker->StateValid(q); });
 }
 
 Result<Path> SupervisorContext::PlanPath(SimTimeNs t, const Waypoint& from, const Waypoint& wanted, bool cautious,
@@ -194,23 +206,9 @@ bool SupervisorContext::BackOffSegmentClear(const Eigen::Vector3d& p, const Eige
 std::optional<Eigen::Vector3d> SupervisorContext::BackOffTarget(const Eigen::Vector3d& p) const {
   if (checker->StateValid(p)) return std::nullopt;
   const double h = 0.5 * grid->resolution();
-  const int n = static_cast<int>(std::round(kBackOffMaxM / h));
-  std::optional<Eigen::Vector3d> best;
-  double best_d = std::numeric_limits<double>::infinity();
-  for (int z = -n; z <= n; ++z) {
-    for (int y = -n; y <= n; ++y) {
-      for (int x = -n; x <= n; ++x) {
-        const Eigen::Vector3d off = Eigen::Vector3d(x, y, z) * h;
-        const double d = off.norm();
-        if (d > kBackOffMaxM + 1e-12 || d >= best_d || d < 1e-12) continue;
-        const Eigen::Vector3d q = p + off;
-        if (!bounds.Contains(q) || !checker->StateValid(q) || !BackOffSegmentClear(p, q)) continue;
-        best = q;
-        best_d = d;
-      }
-    }
-  }
-  return best;
+  return NearestOnLattice(p, static_cast<int>(std::round(kBackOffMaxM / h)), h, [this, &p](const Eigen::Vector3d& q) {
+    return bounds.Contains(q) && checker->StateValid(q) && BackOffSegmentClear(p, q);
+  });
 }
 
 bool SupervisorContext::FrontIsEscapeBeforePlan() const {
