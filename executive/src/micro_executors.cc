@@ -124,7 +124,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const double rate = v_allow / v;
   ctx.micro_t0 += SecondsToNs(dt * (1.0 - rate));
   ctx.governor_stall_s = (rate < 1e-3 && v_free <= v_clear) ? ctx.governor_stall_s + dt : 0.0;
-  if (ctx.governor_stall_s >= kLookAfterS && ctx.unknown_looks < kMaxLooks && m.has_goal &&
+  if (ctx.governor_stall_s >= kLookAfterS && static_cast<int>(ctx.looked_at.size()) < kMaxLooks && m.has_goal &&
       !LookedAt(ctx, blocking)) {
     ctx.look_at = blocking;
   } else if (ctx.governor_stall_s >= kGovernorStallS) {

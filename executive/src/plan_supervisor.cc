@@ -220,7 +220,6 @@ void PlanSupervisor::Start(SimTimeNs /*t*/, const MacroAction& action) {
   d.action = action;
   d.ctx.micros.clear();
   d.ctx.micro_started = false;
-  d.ctx.unknown_looks = 0;
   d.ctx.looked_at.clear();
   d.pending_result.reset();
   for (auto& m : ExpandMacro(action, d.ctx.Pose(), d.ctx.bounds, ExpansionFrom(d.ctx.opt))) d.ctx.micros.push_back(m);

@@ -147,7 +147,6 @@ QueueEdit ReactionController::LookAtUnknown(SimTimeNs t) {
   SupervisorContext& c = *ctx_;
   const Eigen::Vector3d q = *c.look_at;
   c.look_at.reset();
-  ++c.unknown_looks;
   c.looked_at.push_back(q);
   ++c.stats.nr;
   const MicroSpec& m = c.micros.front();
@@ -159,7 +158,7 @@ QueueEdit ReactionController::LookAtUnknown(SimTimeNs t) {
       .Add("at", Xyz(q))
       .Add("micro", m.name)
       .Add("yaw_deg", yaw * 180.0 / M_PI)
-      .Add("look", std::int64_t{c.unknown_looks})
+      .Add("look", static_cast<std::int64_t>(c.looked_at.size()))
       .Add("reaction", std::string("look"));
   QueueEdit e;
   e.pop_front = true;

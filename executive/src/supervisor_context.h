@@ -87,11 +87,10 @@ struct SupervisorContext {
   double governor_stall_s = 0.0;
   bool governor_released = false;
   // The look reaction (ReactionController::LookAtUnknown): where the governor
-  // was held by unknown space it wants the camera to look, and how many looks
-  // the running macro-action has had.
+  // was held by unknown space it wants the camera to look, and the points the
+  // running macro-action has looked at (their count is its number of looks).
   std::optional<Eigen::Vector3d> look_at;
-  int unknown_looks = 0;
-  std::vector<Eigen::Vector3d> looked_at;  // this macro-action's look points
+  std::vector<Eigen::Vector3d> looked_at;
   bool clearance_low = false;  // the hull's clearance is below the segment's md
 
   VehicleState State() const { return vehicle->State(); }
