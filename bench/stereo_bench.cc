@@ -22,6 +22,7 @@
 #include "asv/vision/dataset_calibration.h"
 #include "asv/vision/features.h"
 #include "asv/vision/rectification.h"
+#include "asv/vision/stereo_cloud.h"
 #include "asv/vision/stereo_matcher.h"
 
 namespace {
@@ -144,6 +145,25 @@ void BM_MatchStereoDense(benchmark::State& state) {
   state.counters["matches"] = static_cast<double>(n);
 }
 BENCHMARK(BM_MatchStereoDense)->Unit(benchmark::kMillisecond);
+
+// The closed loop's mapping cloud (StereoBM at half resolution) on a real
+// pair, without (0) and with (1) the left-right consistency check, whose
+// mirrored second matching is the price of dropping unconfirmed disparities.
+void BM_StereoCloud(benchmark::State& state) {
+  const Frames f = LoadFrames();
+  StereoCloudOptions o;
+  o.lr_check_px = state.range(0) ? 1 : -1;
+  StereoCloudBuilder builder(f.rectifier->rig(), o);
+  std::size_t n = 0;
+  for (auto _ : state) {
+    auto c = builder.Compute(f.left[1], f.right[1]);
+    ASV_CHECK(c.ok(), "stereo cloud");
+    n = c->points_C.size();
+    benchmark::DoNotOptimize(c->points_C.data());
+  }
+  state.counters["points"] = static_cast<double>(n);
+}
+BENCHMARK(BM_StereoCloud)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // Peer: OpenCV ORB (500 features per image) on both images of both frames'
 // current pair, and brute-force Hamming matching with cross-check for the two

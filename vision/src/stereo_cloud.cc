@@ -1,6 +1,9 @@
 // Mapping cloud from reduced-resolution block matching (see stereo_cloud.h).
 #include "asv/vision/stereo_cloud.h"
 
+#include <algorithm>
+#include <cstdlib>
+
 #include <fmt/format.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -34,7 +37,27 @@ struct StereoCloudBuilder::Impl {
   cv::Ptr<cv::StereoBM> bm;
   cv::Mat small_left, small_right, disparity;  // reused buffers
   cv::Mat padded_left, padded_right, padded_disparity;
+  cv::Mat flipped_left, flipped_right, padded_right_disparity, right_disparity;  // the mirrored pass
 };
+
+namespace {
+
+// StereoBM on a rectified pair whose left image is `left`, padded on the left
+// by a textureless band of num_disparities - 1 columns: StereoBM leaves that
+// many first columns without a disparity, and the band gives them their
+// search range (a match can only fall in the band for a point the right
+// camera does not see, and the band's flat zeros fail the texture test
+// there). Writes a CV_16S disparity (4 fractional bits) of left's size.
+void MatchPadded(cv::StereoBM& bm, const cv::Mat& left, const cv::Mat& right, cv::Mat* pl, cv::Mat* pr,
+                 cv::Mat* padded_disparity, cv::Mat* disparity) {
+  const int pad = bm.getNumDisparities() - 1;
+  cv::copyMakeBorder(left, *pl, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::copyMakeBorder(right, *pr, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
+  bm.compute(*pl, *pr, *padded_disparity);
+  *disparity = padded_disparity->colRange(pad, padded_disparity->cols);
+}
+
+}  // namespace
 
 StereoCloudBuilder::StereoCloudBuilder(const StereoRig& rig, const StereoCloudOptions& options)
     : impl_(std::make_unique<Impl>()) {
@@ -73,16 +96,20 @@ Result<StereoCloud> StereoCloudBuilder::Compute(const cv::Mat& left, const cv::M
     d.small_left = left;
     d.small_right = right;
   }
-  // StereoBM leaves the first num_disparities - 1 columns without a
-  // disparity; a textureless band of that width on the left of both images
-  // gives those columns their search range (a match can only fall in the
-  // band for a point the right camera does not see, and the band's flat
-  // zeros fail the texture test there).
-  const int pad = d.opt.num_disparities - 1;
-  cv::copyMakeBorder(d.small_left, d.padded_left, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::copyMakeBorder(d.small_right, d.padded_right, 0, 0, pad, 0, cv::BORDER_CONSTANT, cv::Scalar(0));
-  d.bm->compute(d.padded_left, d.padded_right, d.padded_disparity);  // CV_16S, 4 fractional bits
-  d.disparity = d.padded_disparity.colRange(pad, d.padded_disparity.cols);
+  MatchPadded(*d.bm, d.small_left, d.small_right, &d.padded_left, &d.padded_right, &d.padded_disparity,
+              &d.disparity);
+  const bool lr = d.opt.lr_check_px >= 0;
+  if (lr) {
+    // Mirrored, the right image is the left one of a pair whose disparities
+    // are the right image's; mirrored back, right_disparity(v, u_r) is the
+    // disparity of the right pixel u_r.
+    cv::flip(d.small_right, d.flipped_right, 1);
+    cv::flip(d.small_left, d.flipped_left, 1);
+    MatchPadded(*d.bm, d.flipped_right, d.flipped_left, &d.padded_left, &d.padded_right, &d.padded_right_disparity,
+                &d.right_disparity);
+    cv::flip(d.right_disparity, d.right_disparity, 1);
+  }
+  const int lr_tol = 16 * std::max(0, d.opt.lr_check_px);
 
   StereoCloud out;
   const double fb = cam.fx * d.rig.baseline_m;  // px m at full resolution
@@ -94,6 +121,12 @@ Result<StereoCloud> StereoCloudBuilder::Compute(const cv::Mat& left, const cv::M
     const std::int16_t* row = d.disparity.ptr<std::int16_t>(v);
     for (int u = 0; u < d.disparity.cols; ++u) {
       if (row[u] <= 0) continue;
+      if (lr) {
+        const int ur = u - (row[u] + 8) / 16;
+        if (ur < 0) continue;
+        const std::int16_t dr = d.right_disparity.at<std::int16_t>(v, ur);
+        if (dr <= 0 || std::abs(dr - row[u]) > lr_tol) continue;
+      }
       ++out.valid_pixels;
       if (v % step != 0 || u % step != 0) continue;
       const double disp = s * row[u] / 16.0;

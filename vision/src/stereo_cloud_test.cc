@@ -70,6 +70,40 @@ TEST(StereoCloud, NearPlaneIsNotPlacedBehindItself) {
   EXPECT_LT(behind, static_cast<int>(cloud->points_C.size() / 100)) << behind << " of " << cloud->points_C.size();
 }
 
+// A patch of the left image that the right image does not hold (a highlight
+// on a glossy face, an occlusion): block matching still finds disparities
+// there, at random, most of them wrong. The left-right check drops what the
+// mirrored search does not confirm and keeps the plane's good matches.
+TEST(StereoCloud, LeftRightCheckDropsMatchesTheRightImageDoesNotConfirm) {
+  const StereoRig rig = StereoRig::Default();
+  cv::Mat left, right;
+  const int d_px = 40;
+  PlanePair(rig, d_px, &left, &right);
+  cv::Mat patch(40, 50, CV_8UC1);
+  cv::RNG rng(11);  // fixed seed
+  rng.fill(patch, cv::RNG::UNIFORM, 0, 256);
+  cv::resize(patch, left(cv::Rect(300, 140, 200, 160)), cv::Size(200, 160), 0, 0, cv::INTER_LINEAR);
+  const double z_true = rig.DepthAt(d_px);
+  const double tol = 0.10;  // a cube of the map: a point further off moves its ray's end
+  auto count = [&](int lr_check_px, int* wrong) {
+    StereoCloudOptions o;
+    o.lr_check_px = lr_check_px;
+    StereoCloudBuilder builder(rig, o);
+    auto cloud = builder.Compute(left, right);
+    EXPECT_TRUE(cloud.ok());
+    *wrong = 0;
+    for (const Eigen::Vector3d& p : cloud->points_C) *wrong += std::abs(p.z() - z_true) > tol ? 1 : 0;
+    return static_cast<int>(cloud->points_C.size());
+  };
+  int wrong_off = 0, wrong_on = 0;
+  const int n_off = count(-1, &wrong_off);
+  const int n_on = count(1, &wrong_on);
+  EXPECT_GT(wrong_off, 15) << "the patch must give wrong matches without the check";
+  EXPECT_LT(wrong_on, wrong_off / 5) << wrong_on << " vs " << wrong_off;
+  // The plane's good matches stay: at most 5 % fewer.
+  EXPECT_GT(n_on - wrong_on, (n_off - wrong_off) * 95 / 100) << n_on << " vs " << n_off;
+}
+
 TEST(StereoCloud, PlaneBeyondTheRangeGivesNoPoints) {
   const StereoRig rig = StereoRig::Default();
   cv::Mat left, right;

@@ -10,6 +10,8 @@
 // Method: both images are reduced by `downsample` (area averaging), OpenCV's
 // StereoBM (SAD block matching on rectified rows, with the prefilter, texture
 // threshold, uniqueness ratio and speckle filter) gives a disparity per pixel,
+// a left-right consistency check (a second matching of the mirrored pair)
+// drops disparities the right image does not confirm,
 // and every `grid_step_px`-th pixel with a valid disparity is triangulated with
 // the full-resolution pinhole model (triangulation.h) after scaling the pixel
 // and the disparity back. Cost: O(pixels / downsample^2 * num_disparities)
@@ -48,6 +50,14 @@ struct StereoCloudOptions {
   int uniqueness_ratio = 15;   // StereoBM: best SAD this % below the second best
   int speckle_window = 60;     // StereoBM: regions below this many pixels are dropped
   int speckle_range_px = 1;    // ... when their disparity varies by at most this
+  // Left-right consistency (reduced pixels; negative: off): a second block
+  // matching of the mirrored pair gives the right image's disparities, and a
+  // left disparity d at u is kept only when the right disparity at u - d
+  // differs from it by at most this. A mismatch on a weakly textured or
+  // glossy face usually lands at a smaller disparity (behind the face), whose
+  // ray would clear the cubes the face fills; the two searches rarely agree
+  // on one. Doubles the matching cost.
+  int lr_check_px = 1;
   // Sampling of the disparity image (reduced pixels): one point per cell.
   int grid_step_px = 3;
   // Points outside [min_range_m, max_range_m] of depth are dropped: far points
