@@ -103,9 +103,29 @@ TEST(VoxelGrid, RaysNeverClearObstaclesAndErodeOccupiedCubesOneInlierPerCall) {
   h.InsertPoints(many, Vector3d(0.05, 0.05, 0.05), 1, 0.0);
   EXPECT_EQ(h.InliersAt(wall), 1);
   EXPECT_EQ(h.StateAt(wall), CellState::kOccupied);
-  h.InsertPoints({behind}, Vector3d(0.05, 0.05, 0.05), 2, 0.0);
+  // From the same viewpoint again (within the hovering guard): no new evidence.
+  h.InsertPoints({behind}, Vector3d(0.05, 0.07, 0.05), 2, 0.0);
+  EXPECT_EQ(h.InliersAt(wall), 1);
+  // From a new one: the last inlier goes.
+  h.InsertPoints({behind}, Vector3d(-0.45, 0.05, 0.05), 3, 0.0);
   EXPECT_EQ(h.InliersAt(wall), 0);
   EXPECT_EQ(h.StateAt(wall), CellState::kFree);
+}
+
+// A camera creeping past a surface at 1 cm per frame: each frame one point
+// on the surface cube and one mismatch behind it (whose ray crosses the
+// cube). Inliers count once per 5 cm of motion (the hovering guard); if every
+// frame's ray took one away, the cube would never reach the threshold. Under
+// the same guard for evidence against it, it becomes an obstacle.
+TEST(VoxelGrid, ACreepingCameraDoesNotEraseTheSurfaceItSees) {
+  VoxelGrid g(Opts());
+  const Vector3d surface(1.05, 0.05, 0.05), behind(1.55, 0.05, 0.05);
+  for (int i = 0; i < 40; ++i) {
+    const Vector3d origin(0.05, 0.05 + 0.01 * i, 0.05);
+    g.InsertPoints({surface}, origin, i, 0.01 * i);
+    g.InsertPoints({behind + Vector3d(0, 0.01 * i, 0)}, origin, i, 0.01 * i);
+  }
+  EXPECT_EQ(g.StateAt(surface), CellState::kObstacle);
 }
 
 TEST(VoxelGrid, CubesHitInTheSameCallAreNotClearedByItsRays) {

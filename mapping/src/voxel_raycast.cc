@@ -43,13 +43,32 @@ bool VoxelGrid::Impl::UpdateEndpoint(Cube c, const Eigen::Vector3i& ci, const Ei
   return counts;
 }
 
-void VoxelGrid::Impl::ClearCrossed(Cube c, const Eigen::Vector3i& ci) {
+// The hovering guard of UpdateEndpoint, for the evidence against a cube: a
+// ray from within hover_guard_m of the camera position the cube last counted
+// evidence from (for or against) is not a new observation. Without it a
+// vehicle that creeps past a surface, gaining an inlier there only every
+// hover_guard_m, would lose one at every frame to the rays of the few
+// mismatches that land behind it.
+bool VoxelGrid::Impl::NewViewpoint(Cube c, const Eigen::Vector3i& ci, const Eigen::Vector3d& origin) const {
+  if (opt.hover_guard_m < 0.0 || !(*c.m & kHasCam)) return true;
+  std::uint32_t cam;
+  std::memcpy(&cam, c.r + 1, 4);
+  return (origin - (Center(ci) + DecodeCam(cam))).norm() > opt.hover_guard_m;
+}
+
+void VoxelGrid::Impl::ClearCrossed(Cube c, const Eigen::Vector3i& ci, const Eigen::Vector3d& origin) {
   *c.m |= kObserved;
   switch (StateOf(c.m)) {
     case CellState::kUnknown: ChangeState(c.m, ci, CellState::kFree); break;
     case CellState::kOccupied:
       // (An occupied cube has its rest bytes: only endpoints and SetState make one.)
-      if (c.r && c.r[0] > 0) --c.r[0];
+      if (c.r && !NewViewpoint(c, ci, origin)) break;
+      if (c.r && c.r[0] > 0) {
+        --c.r[0];
+        const std::uint32_t cam = EncodeCam(origin - Center(ci));
+        std::memcpy(c.r + 1, &cam, 4);
+        *c.m |= kHasCam;
+      }
       if (!c.r || c.r[0] == 0) {
         *c.m &= static_cast<std::uint8_t>(~kHasCam);
         ChangeState(c.m, ci, CellState::kFree);
@@ -161,7 +180,7 @@ void VoxelGrid::Impl::ClearRay(const Eigen::Vector3d& a, const Eigen::Vector3d& 
       c[0] = (m & kEndMark) ? m : cleared;
     } else if (!(m & (kEndMark | kRayMark))) {
       ClearCrossed(CubeIn(*brick, li),
-                   Eigen::Vector3i(bx * kBrickSide + lx, by * kBrickSide + ly, bz * kBrickSide + lz));
+                   Eigen::Vector3i(bx * kBrickSide + lx, by * kBrickSide + ly, bz * kBrickSide + lz), a);
       if ((c[0] & kRule) != kDone) {
         c[0] |= kRayMark;
         marked.push_back(c);

@@ -72,7 +72,11 @@ struct VoxelGridOptions {
   // Rule for cubes with inliers on the way: an obstacle cube is never cleared by
   // rays (only vanishing or SetState clear it); an occupied cube (below the
   // threshold) loses one inlier per InsertPoints call whose rays cross it and
-  // becomes free at zero. Cubes that receive a point in the same call are not
+  // becomes free at zero, under the hovering guard (below) as its inliers are:
+  // a ray counts against it only from farther than hover_guard_m from the
+  // camera position it last counted (for or against) from, so a camera that
+  // hovers or creeps adds and removes evidence at the same rate, once per
+  // distinct viewpoint. Cubes that receive a point in the same call are not
   // cleared by that call's rays (as OctoMap's insertPointCloud).
   bool ray_clearing = true;
   // Points farther than this from the origin are skipped (no endpoint, no ray).
