@@ -55,6 +55,8 @@ Status PlanSupervisorOptions::Validate() const {
   if (!(brake_decel_mps2 > 0) || !(replan_time_s > 0)) return Status::InvalidInput("brake deceleration and t_rp must be positive");
   if (!(vehicle_radius_m > 0) || !(min_distance_m >= 0) || !(approach_min_distance_m >= 0) || !(monitor_clearance_m >= 0))
     return Status::InvalidInput("vehicle radius > 0 and distances >= 0 required");
+  if (!(unknown_max_pitch_rad > 0 && unknown_max_pitch_rad <= 1.5707963267948966))
+    return Status::InvalidInput("unknown_max_pitch_rad must be in (0, pi/2]");
   return Status::Ok();
 }
 

@@ -45,6 +45,10 @@ SupervisorContext::SupervisorContext(const mapping::VoxelGrid* g, const Aabb& b,
   vo.vehicle_radius_m = o.vehicle_radius_m;
   vo.min_distance_free_flight_m = o.min_distance_m;
   vo.min_distance_approach_m = o.approach_min_distance_m;
+  if (KeepsUnknown(*g, o)) {
+    vo.max_pitch_unknown_rad = o.unknown_max_pitch_rad;
+    vo.unknown_probe_half_height_m = 0.5 * VehicleBodySize().z();
+  }
   checker = std::make_unique<planning::ClearanceValidityChecker>(&map, b, vo);
   planning::CostOptions co;
   co.required_clearance_m = checker->required_clearance();

@@ -58,6 +58,12 @@ Status ValidityOptions::Validate() const {
   if (!(max_pitch_rad > 0.0 && max_pitch_rad <= std::numbers::pi / 2 + 1e-12)) {
     return Status::InvalidInput("max_pitch_rad must be in (0, pi/2]");
   }
+  if (!(max_pitch_unknown_rad > 0.0 && max_pitch_unknown_rad <= std::numbers::pi / 2 + 1e-12)) {
+    return Status::InvalidInput("max_pitch_unknown_rad must be in (0, pi/2]");
+  }
+  if (!(unknown_probe_half_height_m >= 0.0 && std::isfinite(unknown_probe_half_height_m))) {
+    return Status::InvalidInput("unknown_probe_half_height_m must be finite and >= 0");
+  }
   if (!(max_yaw_change_rad > 0.0 && max_yaw_change_rad <= std::numbers::pi + 1e-12)) {
     return Status::InvalidInput("max_yaw_change_rad must be in (0, pi]");
   }
@@ -86,7 +92,7 @@ double SegmentPitch(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 ClearanceValidityChecker::ClearanceValidityChecker(const MapQuery* map, const Aabb& bounds,
                                                    const ValidityOptions& options)
     : map_(map), bounds_(bounds), options_(options), required_(options.RequiredClearance()),
-      sin_max_pitch_(std::sin(options.max_pitch_rad)) {
+      sin_max_pitch_(std::sin(options.max_pitch_rad)), sin_max_pitch_unknown_(std::sin(options.max_pitch_unknown_rad)) {
   ASV_CHECK(map_ != nullptr, "ClearanceValidityChecker needs a map");
   ASV_CHECK(options_.Validate().ok(), options_.Validate().message());
 }
@@ -103,6 +109,20 @@ double ClearanceValidityChecker::Margin(const Eigen::Vector3d& p) const {
     margin = std::min(margin, u - options_.vehicle_radius_m);
   }
   return margin;
+}
+
+bool ClearanceValidityChecker::CrossesUnknown(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  const double step = 0.5 * map_->Resolution();
+  const Eigen::Vector3d up(0.0, 0.0, options_.unknown_probe_half_height_m);
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector3d s = a + (b - a) * (static_cast<double>(i) / n);
+    if (map_->CellAt(s) == MapCell::kUnknown || map_->CellAt(s + up) == MapCell::kUnknown ||
+        map_->CellAt(s - up) == MapCell::kUnknown) {
+      return true;
+    }
+  }
+  return false;
 }
 
 bool ClearanceValidityChecker::StateValid(const Eigen::Vector3d& p) const {
@@ -124,6 +144,10 @@ bool ClearanceValidityChecker::MotionValid(const Eigen::Vector3d& a,
     return false;
   }
   if (!map_->SegmentClear(a, b, required_)) return false;
+  if (len > 0.0 && options_.max_pitch_unknown_rad < std::numbers::pi / 2 &&
+      std::abs(d.z()) > sin_max_pitch_unknown_ * len + 1e-12 && CrossesUnknown(a, b)) {
+    return false;
+  }
   if (options_.unknown == UnknownPolicy::kForbid) {
     // Unknown space has no distance field of its own: sample at half a cube.
     const double step = 0.5 * map_->Resolution();

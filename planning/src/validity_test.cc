@@ -85,6 +85,26 @@ TEST(ClearanceValidityChecker, UnknownSpaceIsForbiddenOnlyByOption) {
   EXPECT_FALSE(forbid.MotionValid(V(1, 5, 5), V(9, 5, 5)));
 }
 
+TEST(ClearanceValidityChecker, SteepSegmentsIntoUnknownSpaceAreInvalid) {
+  BoxWorld world(Box(0, 0, 0, 10, 10, 10));
+  world.SetUnknown(V(0, 0, 5), V(10, 10, 10));  // nothing above 5 m has been seen
+  ValidityOptions o = Opts();
+  o.max_pitch_unknown_rad = 10.0 * std::numbers::pi / 180.0;
+  ClearanceValidityChecker c(&world, world.Bounds(), o);
+  EXPECT_FALSE(c.MotionValid(V(1, 1, 4), V(2, 1, 6)));      // 63 degrees up into it
+  EXPECT_FALSE(c.MotionValid(V(2, 1, 6), V(1, 1, 4)));      // and down out of it
+  EXPECT_TRUE(c.MotionValid(V(1, 1, 1), V(2, 1, 3)));       // as steep, in observed space
+  EXPECT_TRUE(c.MotionValid(V(1, 1, 4.8), V(7, 1, 5.6)));   // 7.6 degrees into it
+  // The centre line stays 0.05 m below the unknown space; the body's top enters it.
+  EXPECT_FALSE(c.MotionValid(V(1, 1, 4.0), V(1.2, 1, 4.95)));
+  o.unknown_probe_half_height_m = 0.0;
+  ClearanceValidityChecker centre_only(&world, world.Bounds(), o);
+  EXPECT_TRUE(centre_only.MotionValid(V(1, 1, 4.0), V(1.2, 1, 4.95)));
+  // Off by default.
+  ClearanceValidityChecker off(&world, world.Bounds(), Opts());
+  EXPECT_TRUE(off.MotionValid(V(1, 1, 4), V(2, 1, 6)));
+}
+
 TEST(YawChange, IsTheWrappedHeadingDifference) {
   EXPECT_NEAR(YawChange(V(0, 0, 0), V(1, 0, 0), V(1, 1, 0)), std::numbers::pi / 2, 1e-12);
   EXPECT_NEAR(YawChange(V(0, 0, 0), V(1, 0, 0), V(0, 0.001, 0)), std::numbers::pi - 0.001, 1e-6);

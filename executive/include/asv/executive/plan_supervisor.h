@@ -101,6 +101,14 @@ struct PlanSupervisorOptions {
   // bound on the distance to the surfaces they hold, so the bounding sphere
   // keeps the hull off them; false: to their centres, as on an exact map.
   bool surface_distances = true;
+  // In a map that keeps unknown space: the steepest a planned segment may
+  // climb or descend where it passes through unknown cubes
+  // (planning::ValidityOptions::max_pitch_unknown_rad; pi/2: no limit). The
+  // default rig's forward camera sees 16.6 degrees above and below its axis,
+  // so a limit of about 10 degrees keeps a climb's way inside the view. Off by
+  // default: flights kept low go around objects instead of over them, past
+  // weakly textured faces the sensed map holds less well (bench/RESULTS.md).
+  double unknown_max_pitch_rad = 1.5707963267948966;
   double pose_recover_dwell_s = 1.0;
   std::uint64_t seed = 1;
   Status Validate() const;

@@ -48,6 +48,15 @@ struct ValidityOptions {
   // Maximum change of heading (yaw) between consecutive segments; pi disables it.
   // Segments shorter than 1 mm horizontally have no heading and are not checked.
   double max_yaw_change_rad = 3.141592653589793;
+  // Maximum pitch of a segment that passes through space the map has not
+  // observed (a cube of MapCell::kUnknown at a sample of its centre line, or
+  // `unknown_probe_half_height_m` above or below it: the body's top and
+  // bottom). A body-fixed forward camera sees where a segment climbs or
+  // descends only within its vertical half field of view: a steeper segment
+  // into unknown space flies where nothing has been seen. Segments through
+  // observed space may be as steep as max_pitch_rad. pi/2 disables it.
+  double max_pitch_unknown_rad = 1.5707963267948966;
+  double unknown_probe_half_height_m = 0.10;
 
   // vehicle_radius_m + the current mode's minimum distance: the smallest allowed
   // DistanceToObstacle of a path point.
@@ -87,7 +96,10 @@ double SegmentPitch(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 // and, with UnknownPolicy::kForbid, DistanceToUnknown >= vehicle_radius_m.
 // Motion checks sphere-trace: from a valid point with free margin m the next
 // sample is max(m, resolution / 2) further, so every point of the segment lies in
-// a certified free ball or within half a cube of a checked sample.
+// a certified free ball or within half a cube of a checked sample. A segment
+// steeper than max_pitch_unknown_rad is also sampled every half cube for
+// unknown cubes on its centre line and at the body's top and bottom (three
+// CellAt lookups per sample; only steep segments pay it).
 class ClearanceValidityChecker final : public ValidityChecker {
  public:
   // `map` must outlive the checker. Precondition: options.Validate().ok().
@@ -107,11 +119,15 @@ class ClearanceValidityChecker final : public ValidityChecker {
  private:
   // Free margin of p (>= 0 when valid), -1 when invalid.
   double Margin(const Eigen::Vector3d& p) const;
+  // Whether a sample of segment a-b (every half cube), or a point
+  // unknown_probe_half_height_m above or below one, lies in an unknown cube.
+  bool CrossesUnknown(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   const MapQuery* map_;
   Aabb bounds_;
   ValidityOptions options_;
   double required_;
   double sin_max_pitch_;
+  double sin_max_pitch_unknown_;
 };
 
 }  // namespace asv::planning
