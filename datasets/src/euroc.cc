@@ -300,18 +300,25 @@ std::string TbsBlock(const Transform& T_B_S) {
       data);
 }
 
-struct StampedName {
-  SimTimeNs t_ns;
-  std::string name;
-  int line;
-};
-
 // An image list data.csv: "#timestamp [ns],filename".
-Result<std::vector<StampedName>> ReadImageCsv(const fs::path& csv) {
+Result<std::vector<EurocImageEntry>> ReadImageCsv(const fs::path& csv) {
   auto text = ReadText(csv);
   if (!text.ok()) return text.status();
-  std::vector<StampedName> out;
-  for (const auto& line : SplitLines(*text, '#')) {
+  return ParseEurocImageCsv(*text, csv);
+}
+
+}  // namespace internal
+
+using internal::ReadImageCsv;
+using internal::ReadList;
+using internal::ReadScalar;
+using internal::ReadTbs;
+using internal::ReadText;
+using internal::YamlError;
+
+Result<std::vector<EurocImageEntry>> ParseEurocImageCsv(std::string_view text, const fs::path& csv) {
+  std::vector<EurocImageEntry> out;
+  for (const auto& line : SplitLines(text, '#')) {
     const auto f = SplitFields(line.text, ',');
     std::int64_t t = 0;
     if (f.size() < 2) return LineError(csv, line.number, "expected 'timestamp,filename'");
@@ -332,22 +339,16 @@ Result<std::vector<StampedName>> ReadImageCsv(const fs::path& csv) {
   return out;
 }
 
-}  // namespace internal
-
-using internal::ReadImageCsv;
-using internal::StampedName;
-using internal::ReadList;
-using internal::ReadScalar;
-using internal::ReadTbs;
-using internal::ReadText;
-using internal::YamlError;
-
 Result<CameraCalibration> ReadEurocCameraYaml(const fs::path& path) {
   auto text = ReadText(path);
   if (!text.ok()) return text.status();
+  return ParseEurocCameraYaml(*text, path);
+}
+
+Result<CameraCalibration> ParseEurocCameraYaml(std::string_view text, const fs::path& path) {
   // yaml-cpp rejects OpenCV's "%YAML:1.0" directive: comment it out, keeping the
   // line count so yaml-cpp's line numbers stay those of the file.
-  std::string yaml = *text;
+  std::string yaml(text);
   if (yaml.rfind("%YAML", 0) == 0) yaml.insert(0, "#");
   YAML::Node root;
   try {
@@ -463,7 +464,7 @@ Result<StereoSequence> ReadEuroc(const fs::path& dir) {
   if (!left.ok()) return left.status();
   auto right = ReadImageCsv(mav0 / "cam1" / "data.csv");
   if (!right.ok()) return right.status();
-  std::map<SimTimeNs, const StampedName*> right_by_t;
+  std::map<SimTimeNs, const EurocImageEntry*> right_by_t;
   for (const auto& r : *right) right_by_t[r.t_ns] = &r;
   for (const auto& l : *left) {
     auto it = right_by_t.find(l.t_ns);
@@ -471,7 +472,7 @@ Result<StereoSequence> ReadEuroc(const fs::path& dir) {
       ++seq.unmatched_left;
       continue;
     }
-    seq.frames.push_back({l.t_ns, mav0 / "cam0" / "data" / l.name, mav0 / "cam1" / "data" / it->second->name});
+    seq.frames.push_back({l.t_ns, mav0 / "cam0" / "data" / l.file_name, mav0 / "cam1" / "data" / it->second->file_name});
   }
   seq.unmatched_right = static_cast<int>(right->size()) - static_cast<int>(seq.frames.size());
 
@@ -507,7 +508,7 @@ Result<StereoSequence> ReadEuroc(const fs::path& dir) {
   if (fs::is_directory(mav0 / "depth0", ec)) {
     auto depth = ReadImageCsv(mav0 / "depth0" / "data.csv");
     if (!depth.ok()) return depth.status();
-    for (const auto& d : *depth) seq.depth.push_back({d.t_ns, mav0 / "depth0" / "data" / d.name});
+    for (const auto& d : *depth) seq.depth.push_back({d.t_ns, mav0 / "depth0" / "data" / d.file_name});
   }
   return seq;
 }

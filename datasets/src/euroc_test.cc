@@ -1,6 +1,9 @@
 #include "asv/datasets/euroc.h"
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -222,6 +225,38 @@ TEST(EurocReader, MalformedFilesGiveErrorsNamingFileAndLine) {
   ASSERT_FALSE(gt_read.ok());
   EXPECT_NE(gt_read.status().message().find(gt.string() + ":3:"), std::string::npos) << gt_read.status().message();
   EXPECT_NE(gt_read.status().message().find("quaternion"), std::string::npos);
+}
+
+TEST(EurocReader, TheTextParsersAreWhatTheFileReadersRun) {
+  const std::filesystem::path yaml_path = std::filesystem::path(kEuroc) / "mav0" / "cam0" / "sensor.yaml";
+  auto from_file = ReadEurocCameraYaml(yaml_path);
+  ASSERT_TRUE(from_file.ok()) << from_file.status().ToString();
+  std::ifstream in(yaml_path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto from_text = ParseEurocCameraYaml(text, "cam0.yaml");
+  ASSERT_TRUE(from_text.ok()) << from_text.status().ToString();
+  EXPECT_DOUBLE_EQ(from_text->camera.fx, from_file->camera.fx);
+  EXPECT_EQ(from_text->distortion, from_file->distortion);
+  EXPECT_TRUE(from_text->T_B_S.isApprox(from_file->T_B_S, 0.0));
+  auto bad_yaml = ParseEurocCameraYaml(text.substr(0, text.find("intrinsics")) + "intrinsics: [1, 2]\n", "c.yaml");
+  ASSERT_FALSE(bad_yaml.ok());
+  EXPECT_NE(bad_yaml.status().message().find("c.yaml:"), std::string::npos) << bad_yaml.status().message();
+
+  auto list = ParseEurocImageCsv("#timestamp [ns],filename\n10,a.png\n\n20, b.png\n", "l.csv");
+  ASSERT_TRUE(list.ok()) << list.status().ToString();
+  ASSERT_EQ(list->size(), 2u);
+  EXPECT_EQ((*list)[1].t_ns, 20);
+  EXPECT_EQ((*list)[1].file_name, "b.png");
+  EXPECT_EQ((*list)[1].line, 4);
+  const std::pair<std::string, std::string> bad[] = {{"10,a.png\n10,b.png\n", "l.csv:2: time stamps must increase"},
+                                                     {"10,../../etc/passwd\n", "l.csv:1: '../../etc/passwd' is not"},
+                                                     {"-5,a.png\n", "l.csv:1: '-5' is not a time stamp"},
+                                                     {"10\n", "l.csv:1: expected 'timestamp,filename'"}};
+  for (const auto& [csv, message] : bad) {
+    auto r = ParseEurocImageCsv(csv, "l.csv");
+    ASSERT_FALSE(r.ok()) << csv;
+    EXPECT_NE(r.status().message().find(message), std::string::npos) << r.status().message();
+  }
 }
 
 }  // namespace

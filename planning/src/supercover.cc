@@ -27,6 +27,10 @@ std::int64_t OccupancyVoxels::CountBlocked() const {
 Result<OccupancyVoxels> LoadMovingAiMap(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) return Status::NotFound(fmt::format("{}: cannot open the Moving AI map", path.string()));
+  return ParseMovingAiMap(in, path.string());
+}
+
+Result<OccupancyVoxels> ParseMovingAiMap(std::istream& in, const std::string& name) {
   std::string line;
   int line_no = 0;
   std::optional<OccupancyVoxels> grid;
@@ -40,7 +44,7 @@ Result<OccupancyVoxels> LoadMovingAiMap(const std::filesystem::path& path) {
       if (!(ss >> word >> x >> y >> z) || word != "voxel" || x <= 0 || y <= 0 || z <= 0 ||
           static_cast<std::int64_t>(x) * y * z > kMaxMovingAiVoxels) {
         return Status::InvalidInput(fmt::format(
-            "{}:{}: expected the header 'voxel X Y Z' with positive sizes, at most {} voxels in all", path.string(),
+            "{}:{}: expected the header 'voxel X Y Z' with positive sizes, at most {} voxels in all", name,
             line_no, kMaxMovingAiVoxels));
       }
       grid.emplace(x, y, z);
@@ -50,16 +54,16 @@ Result<OccupancyVoxels> LoadMovingAiMap(const std::filesystem::path& path) {
     std::string rest;
     if (!(ss >> x >> y >> z) || (ss >> rest)) {
       return Status::InvalidInput(
-          fmt::format("{}:{}: expected a blocked voxel 'x y z'", path.string(), line_no));
+          fmt::format("{}:{}: expected a blocked voxel 'x y z'", name, line_no));
     }
     if (!grid->Inside(x, y, z)) {
       return Status::InvalidInput(fmt::format("{}:{}: voxel ({}, {}, {}) outside the {}x{}x{} map",
-                                              path.string(), line_no, x, y, z, grid->nx(),
+                                              name, line_no, x, y, z, grid->nx(),
                                               grid->ny(), grid->nz()));
     }
     grid->SetBlocked(x, y, z, true);
   }
-  if (!grid) return Status::InvalidInput(fmt::format("{}: empty Moving AI map", path.string()));
+  if (!grid) return Status::InvalidInput(fmt::format("{}: empty Moving AI map", name));
   return std::move(*grid);
 }
 

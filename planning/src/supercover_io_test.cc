@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -42,6 +43,21 @@ TEST(LoadMovingAiMap, ReadsTheRealBenchmarkMap) {
   EXPECT_EQ(m->nx(), 105);
   EXPECT_EQ(m->ny(), 132);
   EXPECT_EQ(m->nz(), 105);
+}
+
+TEST(ParseMovingAiMap, ParsesTheTextLoadMovingAiMapReads) {
+  std::istringstream good("voxel 4 3 2\n\n1 2 1\n3 0 0\n");
+  auto m = ParseMovingAiMap(good, "m.3dmap");
+  ASSERT_TRUE(m.ok()) << m.status().message();
+  EXPECT_EQ(m->nx(), 4);
+  EXPECT_EQ(m->CountBlocked(), 2);
+  EXPECT_TRUE(m->Blocked(1, 2, 1));
+  EXPECT_FALSE(m->Blocked(1, 2, 0));
+  std::istringstream outside("voxel 4 3 2\n1 2 1\n4 0 0\n");
+  auto bad = ParseMovingAiMap(outside, "m.3dmap");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("m.3dmap:3: voxel (4, 0, 0) outside the 4x3x2 map"), std::string::npos)
+      << bad.status().message();
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "asv/core/camera.h"
@@ -73,8 +74,22 @@ class EurocWriter {
 Status WriteEurocCameraYaml(const std::filesystem::path& path, const CameraCalibration& cam);
 
 // Reads a EuRoC camera sensor.yaml (with or without the "%YAML:1.0" directive).
-// Errors name the file and, where known, the line.
+// Errors name the file and, where known, the line. Reads the file (at most 1 GiB)
+// and parses it with ParseEurocCameraYaml.
 Result<CameraCalibration> ReadEurocCameraYaml(const std::filesystem::path& path);
+// The same from the file's text; `path` names the file in messages.
+Result<CameraCalibration> ParseEurocCameraYaml(std::string_view text, const std::filesystem::path& path);
+
+// One line of an image list (mav0/<camera>/data.csv).
+struct EurocImageEntry {
+  SimTimeNs t_ns = 0;     // time stamp, ns, >= 0
+  std::string file_name;  // a bare file name in the list's data/ folder (no folders, not "." or "..")
+  int line = 0;           // 1-based line in the csv
+};
+// Parses an image list's text ("#timestamp [ns],filename" lines; '#' lines are
+// comments). Time stamps must strictly increase. Errors are "<csv>:<line>: ...";
+// `csv` only names the file. ReadEuroc reads each list and parses it with this.
+Result<std::vector<EurocImageEntry>> ParseEurocImageCsv(std::string_view text, const std::filesystem::path& csv);
 
 // Reads a EuRoC sequence. `dir` is the folder holding mav0/, or mav0/ itself.
 // Needs cam0 and cam1 (data.csv and sensor.yaml). Ground truth is taken from
