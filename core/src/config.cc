@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <yaml-cpp/depthguard.h>
@@ -119,9 +120,66 @@ bool Convert(const YAML::Node& n, Eigen::Vector3d* out, std::string* why) {
   *out = Eigen::Vector3d(v[0], v[1], v[2]);
   return true;
 }
-// The first duplicate map key or too deep a nesting under `n`, as a message
-// "<line>: ..." (yaml-cpp keeps the first of two equal keys silently).
-std::string CheckStructure(const YAML::Node& n, const std::string& path, int depth) {
+constexpr char kUnterminatedQuote[] =
+    "unterminated quoted string (a quoted string must close on the line where it opens)";
+
+// Whether the quoted scalar whose opening quote is text[pos] ('"' or '\'') closes
+// on that line. yaml-cpp lets a quoted scalar run over line breaks, so a missing
+// closing quote swallows the rest of the file into one string; configuration
+// files therefore keep each quoted string on one line.
+bool QuoteClosesOnItsLine(std::string_view text, std::size_t pos) {
+  const char quote = text[pos];
+  for (std::size_t i = pos + 1; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n' || c == '\r') return false;
+    if (quote == '"' && c == '\\') {
+      if (i + 1 < text.size() && (text[i + 1] == '\n' || text[i + 1] == '\r')) return false;
+      ++i;  // an escape: the next character is part of the string
+    } else if (c == quote) {
+      if (quote == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+        ++i;  // '' is a quote inside a single-quoted string
+      } else {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// A scalar node that opens with a quote which does not close on its line.
+bool UnterminatedQuotedScalar(const YAML::Node& n, std::string_view text) {
+  if (!n.IsScalar() || n.Mark().pos < 0) return false;
+  const auto pos = static_cast<std::size_t>(n.Mark().pos);
+  if (pos >= text.size() || (text[pos] != '"' && text[pos] != '\'')) return false;
+  return !QuoteClosesOnItsLine(text, pos);
+}
+
+// For text yaml-cpp refused: the 1-based line of the first value (a line's first
+// item, a sequence item, or what follows "key:") that opens with a quote which
+// does not close on its line, else 0. A heuristic (it does not track flow
+// context) used only to explain an error yaml-cpp reports at or after that line.
+int FirstUnterminatedQuoteLine(std::string_view text) {
+  int line = 1;
+  for (std::size_t start = 0; start < text.size(); ++line) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::size_t i = text.find_first_not_of(" \t", start);
+    while (i < end && text[i] == '-' && i + 1 < end && text[i + 1] == ' ') i = text.find_first_not_of(" \t", i + 1);
+    if (i < end && text[i] != '#' && text[i] != '"' && text[i] != '\'') {
+      const std::size_t colon = text.find(": ", i);
+      i = colon < end ? text.find_first_not_of(" \t", colon + 1) : end;
+    }
+    if (i < end && (text[i] == '"' || text[i] == '\'') && !QuoteClosesOnItsLine(text, i)) return line;
+    start = end + 1;
+  }
+  return 0;
+}
+
+// The first duplicate map key, too deep a nesting or unterminated quoted string
+// under `n`, as a message "<line>: ..." (yaml-cpp keeps the first of two equal
+// keys silently). `text` is the document n was parsed from.
+std::string CheckStructure(const YAML::Node& n, std::string_view text, const std::string& path, int depth) {
+  if (UnterminatedQuotedScalar(n, text)) return fmt::format("{}: {}", LineOf(n), kUnterminatedQuote);
   if (depth > kMaxConfigDepth) {
     return fmt::format("{}: key '{}': nested deeper than {} levels", LineOf(n), path, kMaxConfigDepth);
   }
@@ -130,13 +188,14 @@ std::string CheckStructure(const YAML::Node& n, const std::string& path, int dep
     for (const auto& kv : n) {
       const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
       if (!kv.first.IsScalar()) return fmt::format("{}: a map key must be a plain name", LineOf(kv.first));
+      if (UnterminatedQuotedScalar(kv.first, text)) return fmt::format("{}: {}", LineOf(kv.first), kUnterminatedQuote);
       if (!seen.insert(key).second) return fmt::format("{}: duplicate key '{}'", LineOf(kv.first), Join(path, key));
-      std::string e = CheckStructure(kv.second, Join(path, key), depth + 1);
+      std::string e = CheckStructure(kv.second, text, Join(path, key), depth + 1);
       if (!e.empty()) return e;
     }
   } else if (n.IsSequence()) {
     for (std::size_t i = 0; i < n.size(); ++i) {
-      std::string e = CheckStructure(n[i], fmt::format("{}[{}]", path, i), depth + 1);
+      std::string e = CheckStructure(n[i], text, fmt::format("{}[{}]", path, i), depth + 1);
       if (!e.empty()) return e;
     }
   }
@@ -154,13 +213,21 @@ Result<ConfigDocument> ConfigDocument::Parse(const std::string& text, const std:
     return Status::InvalidInput(
         fmt::format("{}:{}: malformed YAML: nested deeper than {} levels", name, e.mark.line + 1, e.depth()));
   } catch (const YAML::Exception& e) {
+    // A missing closing quote makes yaml-cpp fail somewhere after it: name the cause.
+    const int quote_line = FirstUnterminatedQuoteLine(text);
+    if (quote_line > 0 && quote_line <= e.mark.line + 1) {
+      return Status::InvalidInput(fmt::format("{}:{}: {}", name, quote_line, kUnterminatedQuote));
+    }
     return Status::InvalidInput(fmt::format("{}:{}: malformed YAML: {}", name, e.mark.line + 1, e.msg));
+  }
+  // yaml-cpp's marks count bytes of UTF-8 text after a byte-order mark.
+  std::string_view marked = text;
+  if (marked.substr(0, 3) == "\xEF\xBB\xBF") marked.remove_prefix(3);
+  if (std::string e = CheckStructure(state->root, marked, "", 0); !e.empty()) {
+    return Status::InvalidInput(fmt::format("{}:{}", name, e));
   }
   if (!state->root.IsMap()) {
     return Status::InvalidInput(fmt::format("{}: expected a YAML map at the top level", name));
-  }
-  if (std::string e = CheckStructure(state->root, "", 0); !e.empty()) {
-    return Status::InvalidInput(fmt::format("{}:{}", name, e));
   }
   return ConfigDocument(state);
 }

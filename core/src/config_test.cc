@@ -1,5 +1,9 @@
 #include "asv/core/config.h"
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 namespace asv {
@@ -58,6 +62,39 @@ TEST(ConfigDocument, OptionalKeepsDefaultAndReadsSequences) {
   EXPECT_TRUE(doc->Finish().ok());
   EXPECT_EQ(absent, 7.0);
   EXPECT_EQ(sum, 4.0);
+}
+
+TEST(ConfigDocument, AQuotedStringThatDoesNotCloseOnItsLineIsNamedAtItsLine) {
+  const std::pair<std::string, std::string> bad[] = {
+      {"a: 1\nname: \"wall\nbounds: {min: [0, 0, 0]}\n", "q.yaml:2: unterminated quoted string"},
+      {"a: 1\nname: 'wall\nb: 2\n", "q.yaml:2: unterminated quoted string"},
+      {"list:\n  - ok\n  - \"open\n", "q.yaml:3: unterminated quoted string"},
+      {"\"key: 1\nb: 2\n", "q.yaml:1: unterminated quoted string"},
+      {"a: \"multi\n  line\"\n", "q.yaml:1: unterminated quoted string"},
+      {"a: \"escaped line \\\n  break\"\n", "q.yaml:1: unterminated quoted string"},
+      // Ends at the next quote, then yaml-cpp fails on line 3: the cause is line 1.
+      {"name: \"wall\nb: 1\nc: \"x y\"\n", "q.yaml:1: unterminated quoted string"},
+      {"\xEF\xBB\xBF" "a: 1\nb: \"x\n", "q.yaml:2: unterminated quoted string"}};
+  for (const auto& [text, message] : bad) {
+    auto doc = ConfigDocument::Parse(text, "q.yaml");
+    ASSERT_FALSE(doc.ok()) << text;
+    EXPECT_NE(doc.status().message().find(message), std::string::npos) << text << "\n" << doc.status().message();
+  }
+  auto good = ConfigDocument::Parse(
+      "a: \"x \\\" y\"  # a comment with a \" in it\nb: 'it''s'\nc: [\"p, q\", 'r']\nd: don't\n\"e\": 1\n", "g.yaml");
+  ASSERT_TRUE(good.ok()) << good.status().message();
+  std::string a, b, d;
+  ConfigReader r = good->Root();
+  r.Required("a", &a);
+  r.Required("b", &b);
+  r.Required("d", &d);
+  EXPECT_EQ(a, "x \" y");
+  EXPECT_EQ(b, "it's");
+  EXPECT_EQ(d, "don't");
+  // A malformed file without a quote keeps yaml-cpp's own message.
+  auto other = ConfigDocument::Parse("a: [1, 2\nb: 'ok'\n", "m.yaml");
+  ASSERT_FALSE(other.ok());
+  EXPECT_NE(other.status().message().find("malformed YAML"), std::string::npos) << other.status().message();
 }
 
 }  // namespace
