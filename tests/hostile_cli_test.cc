@@ -120,6 +120,14 @@ TEST(HostileCli, SizesBeyondTheDocumentedMaximaAreRefusedBeforeAllocating) {
   ExpectRefused(box, "map build --cloud junk.pcd --out m", {"junk.pcd:1"});
   ExpectRefused(box, "map build --cloud morse.pcd --out m", {"morse.pcd:9", "morse"});
   ExpectRefused(box, "map build --cloud columns.pcd --out m", {"columns.pcd:11", "expected 3 numbers"});
+  // Files over the input limit (sparse: nothing is written): refused by their size.
+  for (const std::string name : {"huge.yaml", "huge.pcd", "huge.graph"}) {
+    box.Write(name, "x");
+    fs::resize_file(box / name, asv::kMaxReadFileBytes + 1);
+  }
+  ExpectRefused(box, "run huge.yaml --out r", {"huge.yaml: 1073741825 bytes", "limit of 1073741824 bytes"});
+  ExpectRefused(box, "map build --cloud huge.pcd --out m", {"huge.pcd: 1073741825 bytes", "limit"});
+  ExpectRefused(box, "map build --cloud huge.graph --out m", {"huge.graph: 1073741825 bytes", "limit"});
 }
 
 TEST(HostileCli, NonFiniteAndOutOfRangeNumbersOnTheCommandLineNameTheFlag) {
@@ -172,6 +180,19 @@ TEST(HostileCli, ScenarioFilesWithDuplicateKeysOrImpossibleValuesNameFileAndLine
   ExpectRefused(box, "run huge.yaml --out r", {"huge.yaml:", "bounds.max"});
   ExpectRefused(box, "run deep.yaml --out r", {"deep.yaml:", "nested deeper"});
   ExpectRefused(box, "plan dup.yaml --from 0.4,0.4,0.5,0 --to 3.8,3.5,0.5,90", {"dup.yaml:6"});
+}
+
+TEST(HostileCli, AMissingClosingQuoteIsNamedAtTheLineWhereTheStringOpens) {
+  Sandbox box("quote");
+  // To the end of the file (yaml-cpp reads the rest as one string), single and
+  // double quotes, and one that ends at the next quote and breaks the file later.
+  box.Write("to-eof.yaml", EditedScenario("0.5, 90)\"\n", "0.5, 90)\n"));
+  box.Write("single.yaml", EditedScenario("name: indoor-test2\n", "name: 'indoor-test2\n"));
+  box.Write("next-quote.yaml", EditedScenario("name: indoor-test2\n", "name: \"indoor-test2\n"));
+  ExpectRefused(box, "run to-eof.yaml --out r", {"to-eof.yaml:6: unterminated quoted string"});
+  ExpectRefused(box, "run single.yaml --out r", {"single.yaml:5: unterminated quoted string"});
+  ExpectRefused(box, "run next-quote.yaml --out r", {"next-quote.yaml:5: unterminated quoted string"});
+  ExpectRefused(box, "plan to-eof.yaml --from 0.4,0.4,0.5,0 --to 3.8,3.5,0.5,90", {"to-eof.yaml:6: unterminated"});
 }
 
 TEST(HostileCli, OutputsNeverReplaceDataOrInputsAndLeaveNoParentsOnExit2) {

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <sstream>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -40,15 +39,33 @@ Status WriteFileAtomic(const fs::path& path, std::string_view content) {
   return Status::Ok();
 }
 
-Result<std::string> ReadFile(const fs::path& path) {
+Result<std::string> ReadFile(const fs::path& path, std::uintmax_t max_bytes) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) return Status::NotFound(fmt::format("{}: no such file", path.string()));
-  if (fs::is_directory(path, ec)) return Status::InvalidInput(fmt::format("{}: is a folder, not a file", path.string()));
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) return Status::NotFound(fmt::format("{}: no such file", path.string()));
+  if (fs::is_directory(st)) return Status::InvalidInput(fmt::format("{}: is a folder, not a file", path.string()));
+  std::string out;
+  if (fs::is_regular_file(st)) {
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (!ec && size > max_bytes) {
+      return Status::InvalidInput(
+          fmt::format("{}: {} bytes, over the limit of {} bytes for one input file", path.string(), size, max_bytes));
+    }
+    if (!ec) out.reserve(static_cast<std::size_t>(size));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::IoError(fmt::format("{}: cannot open for reading", path.string()));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    const auto n = static_cast<std::size_t>(in.gcount());
+    if (out.size() + n > max_bytes) {
+      return Status::InvalidInput(
+          fmt::format("{}: over the limit of {} bytes for one input file", path.string(), max_bytes));
+    }
+    out.append(buffer, n);
+  }
+  if (in.bad()) return Status::IoError(fmt::format("{}: read failed", path.string()));
+  return out;
 }
 
 std::string SafeFileName(std::string_view text) {

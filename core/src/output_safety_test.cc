@@ -250,5 +250,32 @@ TEST(Interrupt, WithoutTheHandlerNothingIsRequested) {
   EXPECT_EQ(InterruptSignal(), 0);
 }
 
+TEST(ReadFile, RefusesFilesBeyondTheLimitBeforeReadingThemAndStreamsBeyondItWhileReading) {
+  TempDir t;
+  // A sparse file one byte over the limit: its size is checked, nothing is read.
+  const fs::path big = t.path() / "big.yaml";
+  std::ofstream(big) << "name: x\n";
+  fs::resize_file(big, kMaxReadFileBytes + 1);
+  auto r = ReadFile(big);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidInput);
+  EXPECT_NE(r.status().message().find(big.string() + ": 1073741825 bytes, over the limit of 1073741824 bytes"),
+            std::string::npos)
+      << r.status().message();
+  auto sc = LoadScenarioFile(big);
+  ASSERT_FALSE(sc.ok());
+  EXPECT_NE(sc.status().message().find(big.string() + ": 1073741825 bytes"), std::string::npos) << sc.status().message();
+  const fs::path small = t.path() / "small.txt";
+  std::ofstream(small) << "0123456789";
+  EXPECT_EQ(*ReadFile(small, 10), "0123456789");
+  EXPECT_FALSE(ReadFile(small, 9).ok());
+  // A device has no size: the limit is applied while reading.
+  auto zero = ReadFile("/dev/zero", 100000);
+  ASSERT_FALSE(zero.ok());
+  EXPECT_NE(zero.status().message().find("/dev/zero: over the limit of 100000 bytes"), std::string::npos)
+      << zero.status().message();
+  EXPECT_EQ(ReadFile("/dev/null")->size(), 0u);
+}
+
 }  // namespace
 }  // namespace asv

@@ -2,6 +2,7 @@
 // "write to a temporary name and rename").
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -15,8 +16,16 @@ namespace asv {
 // rename, so readers see either the old file or the whole new one.
 Status WriteFileAtomic(const std::filesystem::path& path, std::string_view content);
 
-// Reads a whole file; NotFound / IoError name the path.
-Result<std::string> ReadFile(const std::filesystem::path& path);
+// The largest file ReadFile reads by default: 1 GiB. Scenario files and command
+// scripts are kilobytes; the largest cloud file (mapping's kMaxCloudPoints, 2e7
+// points) is about 0.3 GB binary or 0.6 GB as text.
+inline constexpr std::uintmax_t kMaxReadFileBytes = std::uintmax_t{1} << 30;
+
+// Reads a whole file. NotFound / IoError name the path; InvalidInput names it and
+// the limit when it holds more than `max_bytes`: a regular file is checked by its
+// size before anything is read, anything else (a pipe, a device) while reading,
+// so neither /dev/zero nor a huge file is read into memory.
+Result<std::string> ReadFile(const std::filesystem::path& path, std::uintmax_t max_bytes = kMaxReadFileBytes);
 
 // `text` made safe as one file name: characters other than ASCII letters,
 // digits, '-', '_' and '.' become '_', leading dots are dropped (no "..", no
