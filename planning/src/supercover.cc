@@ -30,7 +30,7 @@ Result<OccupancyVoxels> LoadMovingAiMap(const std::filesystem::path& path) {
   return ParseMovingAiMap(in, path.string());
 }
 
-Result<OccupancyVoxels> ParseMovingAiMap(std::istream& in, const std::string& name) {
+Result<OccupancyVoxels> ParseMovingAiMap(std::istream& in, const std::string& name, std::int64_t max_voxels) {
   std::string line;
   int line_no = 0;
   std::optional<OccupancyVoxels> grid;
@@ -42,10 +42,10 @@ Result<OccupancyVoxels> ParseMovingAiMap(std::istream& in, const std::string& na
       std::string word;
       int x = 0, y = 0, z = 0;
       if (!(ss >> word >> x >> y >> z) || word != "voxel" || x <= 0 || y <= 0 || z <= 0 ||
-          static_cast<std::int64_t>(x) * y * z > kMaxMovingAiVoxels) {
+          static_cast<std::int64_t>(x) * y * z > max_voxels) {
         return Status::InvalidInput(fmt::format(
             "{}:{}: expected the header 'voxel X Y Z' with positive sizes, at most {} voxels in all", name,
-            line_no, kMaxMovingAiVoxels));
+            line_no, max_voxels));
       }
       grid.emplace(x, y, z);
       continue;

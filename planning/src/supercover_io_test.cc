@@ -58,6 +58,11 @@ TEST(ParseMovingAiMap, ParsesTheTextLoadMovingAiMapReads) {
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("m.3dmap:3: voxel (4, 0, 0) outside the 4x3x2 map"), std::string::npos)
       << bad.status().message();
+  std::istringstream over("voxel 4 3 2\n");
+  auto refused = ParseMovingAiMap(over, "m.3dmap", 23);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("m.3dmap:1:"), std::string::npos) << refused.status().message();
+  EXPECT_NE(refused.status().message().find("at most 23 voxels"), std::string::npos) << refused.status().message();
 }
 
 }  // namespace

@@ -51,9 +51,11 @@ inline constexpr std::int64_t kMaxMovingAiVoxels = std::int64_t{1} << 28;
 // Parses a Moving AI .3dmap ("voxel X Y Z" then one "x y z" blocked voxel a line).
 // Errors name the file and line; X * Y * Z above kMaxMovingAiVoxels is one.
 Result<OccupancyVoxels> LoadMovingAiMap(const std::filesystem::path& path);
-// The same from a stream of the file's text (LoadMovingAiMap opens the file and
-// calls this); `name` stands for the file in messages.
-Result<OccupancyVoxels> ParseMovingAiMap(std::istream& in, const std::string& name);
+// The same from a stream of the file's text: LoadMovingAiMap opens the file and
+// calls this with max_voxels = kMaxMovingAiVoxels. `name` stands for the file in
+// messages; a header declaring more than `max_voxels` voxels is an error.
+Result<OccupancyVoxels> ParseMovingAiMap(std::istream& in, const std::string& name,
+                                         std::int64_t max_voxels = kMaxMovingAiVoxels);
 
 struct MovingAiQuery {
   Eigen::Vector3i start, goal;
