@@ -153,6 +153,10 @@ TEST(HostileCli, TimesBeyondTheLongestRunAreRefusedNotFlown) {
   box.Write("overflow.txt", "1e10 hover\n");
   ExpectRefused(box, "run --perception oracle --commands late.txt --out r", {"late.txt:2", "longest"});
   ExpectRefused(box, "run --perception oracle --commands overflow.txt --out r", {"overflow.txt:1"});
+  ExpectRefused(box, "run --perception oracle --fault blackout:1e10:1 --out r", {"--fault", "never happen"});
+  ExpectRefused(box, "run --perception oracle --max-time 60 --fault blackout:70:1 --out r", {"--fault", "at 60 s"});
+  ExpectRefused(box, "run --perception oracle --fault blackout:1:1e300 --out r", {"--fault", "longer than"});
+  ExpectRefused(box, "run --perception oracle --fault blackout:inf:1 --out r", {"--fault", "not a number"});
   box.Write("gt.tum", "1e10 0 0 0 0 0 0 1\n1e10 1 0 0 0 0 0 1\n");
   ExpectRefused(box, "render indoor-test1 --trajectory gt.tum --out r", {"gt.tum:1", "range"});
 }

@@ -88,7 +88,7 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     o.unknown_space = args->unknown_space;
     o.imu = !args->no_imu;
     for (const std::string& text : args->faults) {
-      auto f = sim::ParseSensorFault(text);
+      auto f = sim::ParseSensorFault(text, args->max_time_s > 0 ? args->max_time_s : kMaxSimTimeS);
       if (!f.ok()) return ReportStatus("run", Status::InvalidInput("--fault " + f.status().message()));
       o.faults.push_back(*f);
     }

@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include <fmt/format.h>
+
 namespace asv::sim {
 namespace {
 
@@ -33,7 +35,7 @@ std::string_view SensorFaultName(SensorFaultKind kind) {
   return "unknown";
 }
 
-Result<SensorFault> ParseSensorFault(std::string_view text) {
+Result<SensorFault> ParseSensorFault(std::string_view text, double run_limit_s) {
   const std::string shown(text);
   const auto bad = [&shown](const std::string& why) {
     return Status::InvalidInput("'" + shown + "': " + why + " (expected blackout:T:D, seconds)");
@@ -56,6 +58,13 @@ Result<SensorFault> ParseSensorFault(std::string_view text) {
   f.start_s = *T;
   f.duration_s = *D;
   if (Status s = f.Validate(); !s.ok()) return bad(s.message());
+  if (!(f.start_s < run_limit_s)) {
+    return bad(fmt::format("start time {} s is not before the end of the run at {} s (it would never happen)",
+                           f.start_s, run_limit_s));
+  }
+  if (f.duration_s > run_limit_s) {
+    return bad(fmt::format("duration {} s is longer than the run's limit of {} s", f.duration_s, run_limit_s));
+  }
   return f;
 }
 

@@ -29,9 +29,12 @@ struct SensorFault {
 // "blackout" for kCameraBlackout.
 std::string_view SensorFaultName(SensorFaultKind kind);
 
-// Parses "blackout:T:D". InvalidInput names what is wrong (unknown kind,
-// missing or non-numeric field, T < 0, D <= 0).
-Result<SensorFault> ParseSensorFault(std::string_view text);
+// Parses "blackout:T:D" for a run of at most `run_limit_s` simulated seconds
+// (> 0). InvalidInput names what is wrong: unknown kind, missing or non-numeric
+// (or non-finite) field, T < 0, D <= 0, T >= run_limit_s (the fault would never
+// happen), D > run_limit_s (longer than the run; a blackout to the end of the
+// run is any D that reaches it).
+Result<SensorFault> ParseSensorFault(std::string_view text, double run_limit_s);
 
 // True when any camera blackout covers time t.
 bool CameraBlackedOut(const std::vector<SensorFault>& faults, SimTimeNs t);
