@@ -39,7 +39,8 @@ sanitize-ci: deps
 	bash scripts/fuzz.sh --unit
 
 # libFuzzer targets (clang-14, ASan + UBSan, build-fuzz/): each parser's target for
-# FUZZ_SECONDS on its corpus in tests/fuzz/corpus/<target>/ (scripts/fuzz.sh).
+# FUZZ_SECONDS (or FUZZ_RUNS executions) on its corpus in tests/fuzz/corpus/<target>/
+# (scripts/fuzz.sh; FUZZ_RUNS and FUZZ_TARGETS reach it through the environment).
 fuzz: deps
 	bash scripts/fuzz.sh $(FUZZ_SECONDS)
 

@@ -15,7 +15,9 @@
 #                               run; the whole suite under the sanitizers is
 #                               `make sanitize` (more than an hour on 2 cores).
 # Environment: BUILD_DIR (default build-fuzz), JOBS (default nproc),
-# FUZZ_TARGETS (space-separated subset, default all).
+# FUZZ_TARGETS (space-separated subset, default all), FUZZ_RUNS (each target
+# stops after this many executions instead of after SECONDS; with SECONDS given
+# too, at whichever comes first: `make fuzz FUZZ_RUNS=1000000`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build-fuzz}
@@ -29,6 +31,14 @@ case "${1:-}" in
   *[!0-9]*) echo "fuzz.sh: SECONDS must be a whole number, got '$1'" >&2; exit 2 ;;
   *) SECONDS_PER_TARGET=$1 ;;
 esac
+limits=(-max_total_time="$SECONDS_PER_TARGET")
+if [ -n "${FUZZ_RUNS:-}" ]; then
+  case "$FUZZ_RUNS" in
+    *[!0-9]*) echo "fuzz.sh: FUZZ_RUNS must be a whole number, got '$FUZZ_RUNS'" >&2; exit 2 ;;
+  esac
+  limits=(-runs="$FUZZ_RUNS")
+  if [ -n "${1:-}" ]; then limits+=(-max_total_time="$SECONDS_PER_TARGET"); fi
+fi
 command -v clang++-14 > /dev/null || { echo "fuzz.sh: clang++-14 not found (scripts/install-deps.sh)" >&2; exit 2; }
 
 mkdir -p "$BUILD_DIR"
@@ -68,7 +78,8 @@ for t in $targets; do
   fi
   mkdir -p "$BUILD_DIR/corpus/$t"
   log="$BUILD_DIR/artifacts/$t.log"
-  if ! "$bin" -max_total_time="$SECONDS_PER_TARGET" -print_final_stats=1 -rss_limit_mb=2048 -max_len=65536 \
+  started=$(date +%s)
+  if ! "$bin" "${limits[@]}" -print_final_stats=1 -rss_limit_mb=2048 -max_len=65536 \
       -timeout=10 -artifact_prefix="$BUILD_DIR/artifacts/$t-" "$BUILD_DIR/corpus/$t" "tests/fuzz/corpus/$t" \
       > "$log" 2>&1; then
     echo "fuzz: $t FAILED (log: $log; the input is in $BUILD_DIR/artifacts/$t-*)" >&2
@@ -77,6 +88,6 @@ for t in $targets; do
   fi
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
-  echo "fuzz: $t executions ${execs:-?} (${rate:-?}/s) in ${SECONDS_PER_TARGET} s"
+  echo "fuzz: $t executions ${execs:-?} (${rate:-?}/s) in $(($(date +%s) - started)) s"
 done
 exit $status
