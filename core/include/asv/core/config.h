@@ -2,8 +2,11 @@
 // loading). Every error names the file, the line and the key; a key that nobody
 // read is an error ("unknown key"), so typos never pass silently. Also refused
 // on Parse: a key given twice in one map (yaml-cpp would keep the first),
-// nesting deeper than 32 maps / lists; and on reading: numbers that are not
-// finite or larger than 1e9 in magnitude.
+// nesting deeper than 32 maps / lists, a quoted string that does not close on
+// the line where it opens ("<file>:<line>: unterminated quoted string": yaml-cpp
+// would read a missing closing quote as a string running to the end of the
+// file); and on reading: numbers that are not finite or larger than 1e9 in
+// magnitude. Load reads at most kMaxReadFileBytes (asv/core/io.h).
 //
 // Usage:
 //   auto doc = ConfigDocument::Load(path);          // or Parse(text, name)
