@@ -156,6 +156,8 @@ TEST(HostileCli, TimesBeyondTheLongestRunAreRefusedNotFlown) {
   ExpectRefused(box, "run --perception oracle --fault blackout:1e10:1 --out r", {"--fault", "never happen"});
   ExpectRefused(box, "run --perception oracle --max-time 60 --fault blackout:70:1 --out r", {"--fault", "at 60 s"});
   ExpectRefused(box, "run --perception oracle --fault blackout:1:1e300 --out r", {"--fault", "longer than"});
+  // Without --max-time, the limit is the mission's (indoor-test1: about 181 s).
+  ExpectRefused(box, "run indoor-test1 --perception oracle --fault blackout:1000:1 --out r", {"--fault", "never happen"});
   ExpectRefused(box, "run --perception oracle --fault blackout:inf:1 --out r", {"--fault", "not a number"});
   box.Write("gt.tum", "1e10 0 0 0 0 0 0 1\n1e10 1 0 0 0 0 0 1\n");
   ExpectRefused(box, "render indoor-test1 --trajectory gt.tum --out r", {"gt.tum:1", "range"});

@@ -109,6 +109,11 @@ struct ClosedLoopResult {
 
 // Runs the mission. Bad options are InvalidInput (exit 2, nothing written); a
 // mission that fails returns ok with status kFailed (the report is written).
+// The simulated time limit of a run, s: --max-time when given, else from the
+// mission's length at its maximum speed (120 s + 4 x length / v_max, plus the
+// last command's time), generously; at most kMaxSimTimeS.
+double TimeLimitS(const ClosedLoopOptions& o);
+
 Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& options);
 
 // The VO pose source's options of a vision run (`--pose vo`) in scenario sc

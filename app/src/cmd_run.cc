@@ -87,11 +87,6 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     o.stereo_cloud = !args->no_stereo_cloud;
     o.unknown_space = args->unknown_space;
     o.imu = !args->no_imu;
-    for (const std::string& text : args->faults) {
-      auto f = sim::ParseSensorFault(text, args->max_time_s > 0 ? args->max_time_s : kMaxSimTimeS);
-      if (!f.ok()) return ReportStatus("run", Status::InvalidInput("--fault " + f.status().message()));
-      o.faults.push_back(*f);
-    }
     if (!args->commands.empty()) {
       auto cmds = executive::LoadCommandScript(args->commands);
       if (!cmds.ok()) return ReportStatus("run", cmds.status());
@@ -104,6 +99,12 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
       }
       o.commands = *cmds;
       o.input_paths.push_back(args->commands);
+    }
+    // A fault is checked against the run's limit (the mission's, or --max-time).
+    for (const std::string& text : args->faults) {
+      auto f = sim::ParseSensorFault(text, TimeLimitS(o));
+      if (!f.ok()) return ReportStatus("run", Status::InvalidInput("--fault " + f.status().message()));
+      o.faults.push_back(*f);
     }
     std::error_code ec;
     if (std::filesystem::exists(args->scenario, ec)) o.input_paths.push_back(args->scenario);
