@@ -129,6 +129,8 @@ struct VoxelGrid::Impl : voxel::BrickStore {
   // The clearing rule for a cube crossed by a ray (see VoxelGridOptions::ray_clearing).
   void ClearCrossed(voxel::Cube c, const Eigen::Vector3i& ci, const Eigen::Vector3d& origin);
   bool NewViewpoint(voxel::Cube c, const Eigen::Vector3i& ci, const Eigen::Vector3d& origin) const;
+  // Stores origin as the camera position c last counted evidence from.
+  void RecordViewpoint(voxel::Cube c, const Eigen::Vector3i& ci, const Eigen::Vector3d& origin);
   // Amanatides-Woo 3D DDA from the cube of a towards the cube of b, in the ray
   // parameter t in [0, 1] (a to b) held in 2^-40 fixed point (integer compares
   // and adds in the loop). 2^-40 of a ray is far below a cube for any ray within

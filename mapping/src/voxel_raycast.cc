@@ -19,18 +19,10 @@ bool VoxelGrid::Impl::UpdateEndpoint(Cube c, const Eigen::Vector3i& ci, const Ei
                                      std::uint32_t t_ticks, std::uint32_t odo_ticks,
                                      std::size_t* became_obstacle) {
   *c.m |= kObserved;
-  const Eigen::Vector3d center = Center(ci);
-  bool counts = !(*c.m & kHasCam) || opt.hover_guard_m < 0.0;
-  if (!counts) {
-    std::uint32_t cam;
-    std::memcpy(&cam, c.r + 1, 4);
-    counts = (origin - (center + DecodeCam(cam))).norm() > opt.hover_guard_m;
-  }
+  const bool counts = NewViewpoint(c, ci, origin);
   if (counts) {
     if (c.r[0] < 255) ++c.r[0];
-    const std::uint32_t cam = EncodeCam(origin - center);
-    std::memcpy(c.r + 1, &cam, 4);
-    *c.m |= kHasCam;
+    RecordViewpoint(c, ci, origin);
   }
   Put24(c.r + 5, t_ticks);
   Put24(c.r + 8, odo_ticks);
@@ -43,17 +35,23 @@ bool VoxelGrid::Impl::UpdateEndpoint(Cube c, const Eigen::Vector3i& ci, const Ei
   return counts;
 }
 
-// The hovering guard of UpdateEndpoint, for the evidence against a cube: a
-// ray from within hover_guard_m of the camera position the cube last counted
-// evidence from (for or against) is not a new observation. Without it a
-// vehicle that creeps past a surface, gaining an inlier there only every
-// hover_guard_m, would lose one at every frame to the rays of the few
-// mismatches that land behind it.
+// The hovering guard, for the evidence for a cube (an endpoint) and against
+// it (a crossing ray) alike: from within hover_guard_m of the camera position
+// the cube last counted evidence from, an observation is not a new one.
+// Applied to inliers only, a vehicle creeping past a surface would gain an
+// inlier there every hover_guard_m but lose one at every frame to the rays of
+// the few mismatches that land behind it.
 bool VoxelGrid::Impl::NewViewpoint(Cube c, const Eigen::Vector3i& ci, const Eigen::Vector3d& origin) const {
   if (opt.hover_guard_m < 0.0 || !(*c.m & kHasCam)) return true;
   std::uint32_t cam;
   std::memcpy(&cam, c.r + 1, 4);
   return (origin - (Center(ci) + DecodeCam(cam))).norm() > opt.hover_guard_m;
+}
+
+void VoxelGrid::Impl::RecordViewpoint(Cube c, const Eigen::Vector3i& ci, const Eigen::Vector3d& origin) {
+  const std::uint32_t cam = EncodeCam(origin - Center(ci));
+  std::memcpy(c.r + 1, &cam, 4);
+  *c.m |= kHasCam;
 }
 
 void VoxelGrid::Impl::ClearCrossed(Cube c, const Eigen::Vector3i& ci, const Eigen::Vector3d& origin) {
@@ -65,9 +63,7 @@ void VoxelGrid::Impl::ClearCrossed(Cube c, const Eigen::Vector3i& ci, const Eige
       if (c.r && !NewViewpoint(c, ci, origin)) break;
       if (c.r && c.r[0] > 0) {
         --c.r[0];
-        const std::uint32_t cam = EncodeCam(origin - Center(ci));
-        std::memcpy(c.r + 1, &cam, 4);
-        *c.m |= kHasCam;
+        RecordViewpoint(c, ci, origin);
       }
       if (!c.r || c.r[0] == 0) {
         *c.m &= static_cast<std::uint8_t>(~kHasCam);
