@@ -46,7 +46,8 @@ void main() {
 )glsl";
 
 // Output: display grey = (albedo * texture * light)^(1 / 2.2), a camera's
-// gamma, with each factor already encoded.
+// gamma, with each factor already encoded; at least 1 grey level, so a
+// drawn surface is never the 0 that means nothing was drawn.
 constexpr const char* kFragmentShader = R"glsl(#version 330 core
 in vec2 v_uv;
 in float v_shade;
@@ -54,7 +55,7 @@ uniform sampler2D u_texture;
 uniform float u_albedo;
 layout(location = 0) out vec4 o_grey;
 void main() {
-  o_grey = vec4(u_albedo * v_shade * texture(u_texture, v_uv).r, 0.0, 0.0, 1.0);
+  o_grey = vec4(max(u_albedo * v_shade * texture(u_texture, v_uv).r, 1.0 / 255.0), 0.0, 0.0, 1.0);
 }
 )glsl";
 
@@ -229,7 +230,7 @@ struct StereoRenderer::Impl {
     glBindTexture(GL_TEXTURE_2D, t);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, size, size, 0, GL_RED, GL_UNSIGNED_BYTE, tex.data);
     glGenerateMipmap(GL_TEXTURE_2D);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);

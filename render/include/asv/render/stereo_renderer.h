@@ -10,8 +10,8 @@
 // keeps the error far below 1 mm at 10 m and about 1 mm at 100 m).
 //
 // Shading: reflectance = material colour luminance (Rec. 709 weights) times the
-// material's procedural texture (render/texture.h, trilinear mipmapped, one
-// tile per texture_scale_m metres), lit by ambient + (1 - ambient) * Lambert of
+// material's procedural texture (render/texture.h; bilinear within the
+// nearest mipmap level, one tile per texture_scale_m metres), lit by ambient + (1 - ambient) * Lambert of
 // the scenario's directional light (planes are lit on the side the camera sees).
 // Nothing drawn = 0 grey, 0 depth.
 //

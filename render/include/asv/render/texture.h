@@ -1,7 +1,8 @@
 // Procedural, seamlessly tiling grayscale textures for the scene materials
 // (concrete, brick, rust, painted metal, noise). One tile
 // covers `Material::texture_scale_m` metres of surface; the renderer repeats it
-// and filters it trilinearly through its mipmap chain.
+// and filters it bilinearly in the nearest level of its mipmap chain (a
+// trilinear blend of two levels costs llvmpipe half again the fragment time).
 //
 // Every texture carries detail at all octaves from the tile size down to two
 // texels, so that features can be tracked both from far away (coarse octaves
