@@ -22,6 +22,8 @@ using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 constexpr double kCameraHz = 15.0;
+// The mapping cloud's period in camera frames (5 Hz; see VisionWork).
+constexpr std::int64_t kCloudEveryFrames = 3;
 // The oracle reveals in batches of this much travel, each batch out to the
 // horizon plus this distance, so every cube within the horizon is revealed by
 // the time the vehicle is within the horizon of it (sim/oracle_perception.h).
@@ -112,12 +114,13 @@ Result<vision::PoseEstimate> PerceptionStage::VisionWork(const vision::PoseSourc
   // placed by a pose that is a hold or a prediction, not a measurement.
   if (r.ok() && !r->degraded) {
     std::vector<Eigen::Vector3d> points = r->points_W;
-    // The mapping cloud at every second frame: at 0.3 m/s the camera moves
-    // 2 cm per frame and a cube counts a new inlier only every 5 cm of camera
-    // travel (the grid's hover guard), so the skipped frames would add few
-    // counts; it halves the cloud's cost on the worker, whose period bounds
-    // the loop's speed.
-    if (m.cloud_builder && m.vision_frame % 2 == 0) {
+    // The mapping cloud at every kCloudEveryFrames-th frame: a cube counts a
+    // new inlier (or loses one to a ray) only from a camera position 5 cm
+    // from the last one it counted (the grid's hover guard), and at the
+    // indoor 0.3 m/s the camera moves 2 cm per frame, 6 cm per cloud: every
+    // cloud still counts, where clouds 4 cm apart counted at every second one.
+    // The worker's period bounds the loop's speed, and the cloud is most of it.
+    if (m.cloud_builder && m.vision_frame % kCloudEveryFrames == 0) {
       auto cloud = m.cloud_builder->Compute(frame.left, frame.right);
       if (cloud.ok()) {
         const Transform T_W_C = r->T_W_B * m.rig.T_B_C0;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <future>
 
 #include <fmt/format.h>
 #include <opencv2/calib3d.hpp>
@@ -34,13 +35,26 @@ Status StereoCloudOptions::Validate() const {
 struct StereoCloudBuilder::Impl {
   StereoRig rig;
   StereoCloudOptions opt;
-  cv::Ptr<cv::StereoBM> bm;
+  cv::Ptr<cv::StereoBM> bm, bm_mirrored;  // one matcher per pass: a StereoBM keeps state
   cv::Mat small_left, small_right, disparity;  // reused buffers
   cv::Mat padded_left, padded_right, padded_disparity;
-  cv::Mat flipped_left, flipped_right, padded_right_disparity, right_disparity;  // the mirrored pass
+  cv::Mat flipped_left, flipped_right, padded_flipped_left, padded_flipped_right, padded_right_disparity,
+      right_disparity;  // the mirrored pass
 };
 
 namespace {
+
+// A matcher with the options' search range, window and filters.
+cv::Ptr<cv::StereoBM> MakeMatcher(const StereoCloudOptions& o) {
+  cv::Ptr<cv::StereoBM> bm = cv::StereoBM::create(o.num_disparities, o.block_size);
+  bm->setMinDisparity(0);
+  bm->setTextureThreshold(o.texture_threshold);
+  bm->setUniquenessRatio(o.uniqueness_ratio);
+  bm->setSpeckleWindowSize(o.speckle_window);
+  // StereoBM filters speckles on its 16x fixed-point disparities.
+  bm->setSpeckleRange(16 * o.speckle_range_px);
+  return bm;
+}
 
 // StereoBM on a rectified pair whose left image is `left`, padded on the left
 // by a textureless band of num_disparities - 1 columns: StereoBM leaves that
@@ -65,13 +79,8 @@ StereoCloudBuilder::StereoCloudBuilder(const StereoRig& rig, const StereoCloudOp
   ASV_CHECK(options.Validate().ok(), options.Validate().message());
   impl_->rig = rig;
   impl_->opt = options;
-  impl_->bm = cv::StereoBM::create(options.num_disparities, options.block_size);
-  impl_->bm->setMinDisparity(0);
-  impl_->bm->setTextureThreshold(options.texture_threshold);
-  impl_->bm->setUniquenessRatio(options.uniqueness_ratio);
-  impl_->bm->setSpeckleWindowSize(options.speckle_window);
-  // StereoBM filters speckles on its 16x fixed-point disparities.
-  impl_->bm->setSpeckleRange(16 * options.speckle_range_px);
+  impl_->bm = MakeMatcher(options);
+  impl_->bm_mirrored = MakeMatcher(options);
 }
 
 StereoCloudBuilder::~StereoCloudBuilder() = default;
@@ -96,18 +105,25 @@ Result<StereoCloud> StereoCloudBuilder::Compute(const cv::Mat& left, const cv::M
     d.small_left = left;
     d.small_right = right;
   }
-  MatchPadded(*d.bm, d.small_left, d.small_right, &d.padded_left, &d.padded_right, &d.padded_disparity,
-              &d.disparity);
   const bool lr = d.opt.lr_check_px >= 0;
-  if (lr) {
-    // Mirrored, the right image is the left one of a pair whose disparities
-    // are the right image's; mirrored back, right_disparity(v, u_r) is the
-    // disparity of the right pixel u_r.
+  // Mirrored, the right image is the left one of a pair whose disparities
+  // are the right image's; mirrored back, right_disparity(v, u_r) is the
+  // disparity of the right pixel u_r.
+  auto mirrored_pass = [&d] {
     cv::flip(d.small_right, d.flipped_right, 1);
     cv::flip(d.small_left, d.flipped_left, 1);
-    MatchPadded(*d.bm, d.flipped_right, d.flipped_left, &d.padded_left, &d.padded_right, &d.padded_right_disparity,
-                &d.right_disparity);
+    MatchPadded(*d.bm_mirrored, d.flipped_right, d.flipped_left, &d.padded_flipped_left, &d.padded_flipped_right,
+                &d.padded_right_disparity, &d.right_disparity);
     cv::flip(d.right_disparity, d.right_disparity, 1);
+  };
+  std::future<void> mirrored;
+  if (lr && d.opt.concurrent_lr_check) mirrored = std::async(std::launch::async, mirrored_pass);
+  MatchPadded(*d.bm, d.small_left, d.small_right, &d.padded_left, &d.padded_right, &d.padded_disparity,
+              &d.disparity);
+  if (mirrored.valid()) {
+    mirrored.get();
+  } else if (lr) {
+    mirrored_pass();
   }
   const int lr_tol = 16 * std::max(0, d.opt.lr_check_px);
 

@@ -19,8 +19,9 @@
 // (timings in bench/RESULTS.md, closed-loop section).
 //
 // Frames: points in the rectified left camera C (x right, y down, z forward),
-// metres. Not thread-safe: one builder per thread (it keeps its matcher and
-// buffers between calls).
+// metres. Not thread-safe: one builder per thread (it keeps its matchers and
+// buffers between calls; with concurrent_lr_check a call runs one of its two
+// matchings on a thread of its own and joins it before returning).
 #pragma once
 
 #include <memory>
@@ -58,6 +59,11 @@ struct StereoCloudOptions {
   // ray would clear the cubes the face fills; the two searches rarely agree
   // on one. Doubles the matching cost.
   int lr_check_px = 1;
+  // Run the mirrored matching on a second thread while this one matches the
+  // pair (each with its own matcher and buffers; the result is the same).
+  // Halves the check's latency when a core is free, e.g. while the closed
+  // loop's other thread waits for this one.
+  bool concurrent_lr_check = true;
   // Sampling of the disparity image (reduced pixels): one point per cell.
   int grid_step_px = 3;
   // Points outside [min_range_m, max_range_m] of depth are dropped: far points
