@@ -21,8 +21,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// This process's scratch folder, removed when the process ends.
+const fs::path& ScratchDir() {
+  struct Scratch {
+    fs::path dir = fs::temp_directory_path() / ("asv_cloud_files_" + std::to_string(::getpid()));
+    ~Scratch() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  };
+  static const Scratch scratch;
+  return scratch.dir;
+}
+
 fs::path Write(const std::string& name, const std::string& content) {
-  const fs::path dir = fs::temp_directory_path() / ("asv_cloud_files_" + std::to_string(::getpid()));
+  const fs::path& dir = ScratchDir();
   fs::create_directories(dir);
   std::ofstream(dir / name, std::ios::binary) << content;
   return dir / name;
@@ -139,7 +152,7 @@ TEST(ExportColorOctoMap, AGridWhoseCubesAreAllBeyondTheKeysExportsAnEmptyTree) {
   VoxelGridOptions o;
   VoxelGrid grid(o);
   grid.SetStates({Eigen::Vector3d(5000, 0, 0)}, CellState::kObstacle);
-  const fs::path dir = fs::temp_directory_path() / ("asv_cloud_files_" + std::to_string(::getpid()));
+  const fs::path& dir = ScratchDir();
   fs::create_directories(dir);
   auto ot = ExportColorOctoMap(grid, dir / "map.ot");
   ASSERT_TRUE(ot.ok()) << ot.status().message();
@@ -148,7 +161,6 @@ TEST(ExportColorOctoMap, AGridWhoseCubesAreAllBeyondTheKeysExportsAnEmptyTree) {
   auto bt = ExportOctoMapBinary(grid, dir / "map.bt");
   ASSERT_TRUE(bt.ok());
   EXPECT_EQ(bt->skipped, 1u);
-  fs::remove_all(dir);
 }
 
 }  // namespace
