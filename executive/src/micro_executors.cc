@@ -56,11 +56,9 @@ class HoldExecutor final : public MicroExecutor {
 //  - held still by unknown space for kLookAfterS, the governor asks for a
 //    look (ctx.look_at: the reaction controller turns the camera there and
 //    plans again), at most kMaxLooks per macro-action and not twice at the
-//    same cube (LookedAt); past those, held still for kGovernorStallS the
-//    bound lets go (event unknown_stall: the camera cannot see there, a
-//    climb) for the stretch that held it only: the vehicle creeps at the
-//    mission's cautious speed until its reference has passed the blocking
-//    cube by the hull's radius, then the bound holds again;
+//    same cube (LookedAt); past those, held still
+//    for kGovernorStallS the bound lets go for the rest of the trajectory
+//    (event unknown_stall): the camera cannot see there (a climb);
 //  - the clearance reaction's slow-down: while the hull's clearance on the map
 //    (estimated pose) is below the segment's md, v <= ms of that clearance (the
 //    segment-constraint rule, section 1.2; at least the cautious speed),
@@ -106,14 +104,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const double v = ctx.traj->Sample(Elapsed(ctx, t)).v_W.norm();
   double v_free = std::numeric_limits<double>::infinity();
   Eigen::Vector3d blocking = Eigen::Vector3d::Zero();
-  if (ctx.governor_released && (ctx.last_ref.p_W - ctx.release_from).norm() >= ctx.release_span_m) {
-    ctx.governor_released = false;
-    ctx.governor_stall_s = 0.0;
-    ctx.log->Emit(t, "unknown_stall_end").Add("micro", m.name).Add("span_m", ctx.release_span_m);
-  }
-  if (ctx.governor_released) {
-    v_free = ctx.opt.speed_min_mps;
-  } else {
+  if (!ctx.governor_released) {
     const double look = ctx.opt.vehicle_radius_m + v * v / (2 * a) + ctx.grid->resolution();
     const double side = std::clamp(ctx.SegmentMinDistance(t), kUnknownSideMinM, kUnknownSideMaxM);
     v_free = std::sqrt(2 * a * std::max(0.0, ctx.FreeDistanceAhead(t, look, side, &blocking)));
@@ -138,10 +129,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
     ctx.look_at = blocking;
   } else if (ctx.governor_stall_s >= kGovernorStallS) {
     ctx.governor_released = true;
-    ctx.release_from = ctx.last_ref.p_W;
-    ctx.release_span_m = (blocking - ctx.last_ref.p_W).norm() + ctx.opt.vehicle_radius_m;
-    ctx.log->Emit(t, "unknown_stall").Add("micro", m.name).Add("held_s", ctx.governor_stall_s)
-        .Add("span_m", ctx.release_span_m).Add("speed_mps", ctx.opt.speed_min_mps);
+    ctx.log->Emit(t, "unknown_stall").Add("micro", m.name).Add("held_s", ctx.governor_stall_s);
   }
   return rate;
 }

@@ -206,36 +206,6 @@ TEST(UnknownSpace, UnknownBesideThePathStopsTheHullAndIsLookedAt) {
   }
 }
 
-// Two strips of unknown cubes beside the path that no look maps (x in
-// [3, 3.5] and [5, 5.5]): each holds the vehicle and is let go on its own
-// (two unknown_stall). While let go the vehicle creeps at the mission's
-// cautious speed, and once it has passed the first strip the bound holds
-// again (unknown_stall_end), so it stops short of the second one as it did of
-// the first instead of flying by it at full speed.
-TEST(UnknownSpace, ALetGoBoundCreepsPastTheStretchThatHeldItAndHoldsAgain) {
-  Flight f(true, {1, 2, 1}, {7, 2, 1});
-  Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
-  for (const double x0 : {3.05, 5.05})
-    Fill(&f.grid, {x0, 2.25, 0.95}, {x0 + 0.4, 2.25, 1.05}, mapping::CellState::kUnknown);
-  f.Start();
-  const PlanSupervisorOptions o;
-  double max_speed_let_go = 0.0, max_x_before_second_stall = 0.0;
-  f.Run(SecondsToNs(200), [&](SimTimeNs) {
-    const int stalls = f.Count("unknown_stall"), ends = f.Count("unknown_stall_end");
-    if (stalls > ends) max_speed_let_go = std::max(max_speed_let_go, f.vehicle.State().v_W.norm());
-    if (stalls < 2) max_x_before_second_stall = std::max(max_x_before_second_stall, f.p().x());
-  });
-  ASSERT_TRUE(f.result.has_value());
-  EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
-  EXPECT_EQ(f.Count("unknown_stall"), 2);
-  EXPECT_GE(f.Count("unknown_stall_end"), 1);
-  EXPECT_LE(max_speed_let_go, o.speed_min_mps + 1e-6);
-  EXPECT_GT(max_speed_let_go, 0.5 * o.speed_min_mps);  // it did move while let go
-  // Held again by the second strip: the hull's sphere short of it.
-  EXPECT_LE(max_x_before_second_stall, 5.0 - o.vehicle_radius_m + 0.1);
-  EXPECT_LT((f.p() - f.action.args.pose.p).norm(), 0.15);
-}
-
 // A start the planner refuses, between two walls 0.80 m apart (cube
 // centres): 0.30 m from one, 0.50 m from the other, where the planner needs
 // 0.367 m. A step along the distance field's gradient by the missing

@@ -82,13 +82,10 @@ struct SupervisorContext {
   std::uint64_t query = 0;  // counter of seeded planning queries
   bool in_reaction = false;
   // Speed bound of the running trajectory (StepGoverned): the time of the
-  // previous tick, how long it has been held still, and whether it was let go
-  // (to the cautious speed), from which reference position and for how far.
+  // previous tick, how long it has been held still, and whether it was let go.
   SimTimeNs governor_t = -1;
   double governor_stall_s = 0.0;
   bool governor_released = false;
-  Eigen::Vector3d release_from = Eigen::Vector3d::Zero();
-  double release_span_m = 0.0;
   // The look reaction (ReactionController::LookAtUnknown): where the governor
   // was held by unknown space it wants the camera to look, and the points the
   // running macro-action has looked at (their count is its number of looks).
