@@ -5,7 +5,7 @@
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 if(_tests)
   add_executable(asv_integration_tests ${_tests})
-  target_link_libraries(asv_integration_tests PRIVATE asv_app GTest::gtest GTest::gtest_main)
+  target_link_libraries(asv_integration_tests PRIVATE asv_app asv_octomap GTest::gtest GTest::gtest_main)
   target_compile_definitions(asv_integration_tests PRIVATE
     ASV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ASV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"

@@ -16,6 +16,7 @@
 #include "asv/mapping/voxel_grid.h"
 #include "command.h"
 #include "json_text.h"
+#include "voxel_map_files.h"
 
 namespace asv::app {
 namespace {
@@ -111,20 +112,9 @@ int Run(const MapBuildArgs& a) {
   }
 
   const auto& dir = staged->path();
-  auto bt = mapping::ExportOctoMapBinary(grid, dir / "map.bt");
-  if (!bt.ok()) return ReportStatus(cmd, bt.status());
-  auto ot = mapping::ExportColorOctoMap(grid, dir / "map.ot");
-  if (!ot.ok()) return ReportStatus(cmd, ot.status());
-  auto pcd = mapping::ExportObstacleCloud(grid, dir / "cloud.pcd");
-  if (!pcd.ok()) return ReportStatus(cmd, pcd.status());
-
-  nlohmann::json j;
-  const auto counts = grid.CountByState();
-  for (int i = 0; i < mapping::kNumCellStates; ++i) {
-    j["cubes_by_state"][mapping::CellStateName(static_cast<mapping::CellState>(i))] = counts[i];
-  }
-  j["memory_bytes"] = grid.MemoryBytes();
-  j["allocated_cubes"] = grid.NumCubes();
+  auto map_stats = WriteVoxelMapFiles(grid, dir, ObstacleCloudFile::kWrite);
+  if (!map_stats.ok()) return ReportStatus(cmd, map_stats.status());
+  nlohmann::json j = std::move(map_stats).value();
   j["insert_ms"] = insert_ms;
   j["cloud"] = a.cloud;
   j["scans"] = scans->size();
@@ -132,13 +122,6 @@ int Run(const MapBuildArgs& a) {
   j["skipped_nonfinite"] = total.skipped_nonfinite;
   j["skipped_range"] = total.skipped_range;
   j["filtered_out"] = filtered_out;
-  j["resolution_m"] = o.resolution_m;
-  j["max_range_m"] = o.max_range_m;
-  j["obstacle_threshold"] = o.obstacle_threshold;
-  j["octomap_occupied"] = bt->occupied;
-  j["octomap_free"] = bt->free;
-  j["octomap_skipped"] = bt->skipped + ot->skipped;
-  j["cloud_pcd_points"] = *pcd;
   if (Status s = WriteFileAtomic(dir / "stats.json", JsonText(j, 2) + "\n"); !s.ok()) return ReportStatus(cmd, s);
   if (Status s = staged->Commit(); !s.ok()) return ReportStatus(cmd, s);
   std::printf("%s\n", JsonText(j).c_str());

@@ -1,5 +1,5 @@
 // `asv replay DATASET [--format euroc|kitti] [--out DIR] [--max-frames N]
-// [--no-imu] ...`: the replay pipeline (replay_pipeline.h) over a recorded
+// [--no-imu] [--resolution R] [--max-range M] [--quiet] ...`: the replay pipeline (replay_pipeline.h) over a recorded
 // sequence; this file only parses the flags. Exit code 2 for bad input
 // (missing or malformed calibration, dataset or IMU files), 1 when no frame
 // could be read; the metrics are printed as one JSON line.
@@ -49,6 +49,14 @@ void AddReplayCommand(CLI::App& root, CommandTable& table) {
                   "Largest disparity the VO's stereo and circular matching search, px (< 0: the default, 128; "
                   "f b / d is the nearest depth it sees)")
       ->capture_default_str();
+  sub->add_option("--resolution", args->map_resolution_m, "Voxel map cube size, m")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 100.0));
+  sub->add_option("--max-range", args->map_max_range_m,
+                  "Triangulated points farther than this from their camera are left out of the map, m")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e5));
+  sub->add_flag("--quiet", args->quiet, "No progress on standard error");
   table.Add(sub, [args, no_imu_flag] {
     ReplayOptions a = *args;
     a.use_imu = !*no_imu_flag;

@@ -20,7 +20,10 @@
 #include "asv/datasets/trajectory_metrics.h"
 #include "asv/vision/dataset_calibration.h"
 #include "asv/vision/rectification.h"
+#include "asv/mapping/voxel_grid.h"
 #include "json_text.h"
+#include "progress_line.h"
+#include "voxel_map_files.h"
 
 namespace asv::app {
 namespace {
@@ -67,8 +70,12 @@ vision::VoPoseSourceOptions MakeVoOptions(const ReplayOptions& o) {
 struct FrameLoopOutput {
   datasets::Trajectory est, gt_at_frames;
   std::vector<Eigen::Vector3d> cloud;
+  std::vector<int> cloud_counts;                 // cloud points per estimated frame
+  std::vector<Eigen::Vector3d> camera_origins_W;  // per estimated frame
   std::vector<double> vo_ms, matches, inliers;
-  std::map<std::string, int> status_counts;
+  std::map<std::string, int> status_counts;  // by FrameStatusName
+  std::map<std::string, int> vo_status_counts;  // by the pose source's status (inertial frames too)
+  mapping::InsertStats map_insert;  // summed over the frames (time_ms: the insertion time)
   int skipped = 0, degraded = 0, inertial = 0, imu_samples = 0;
   std::string first_read_error;  // the first frame that could not be read or rectified (names the file)
   std::string frames_csv = "# t_s,mode,degraded,features,circular_matches,reloc_matches,inliers,vo_ms,status\n";
@@ -76,10 +83,11 @@ struct FrameLoopOutput {
 
 void RunFrames(const datasets::StereoSequence& seq, const vision::Rectifier& rect,
                const std::vector<ImuSample>& imu, std::size_t n_frames, vision::VoPoseSource* vo,
-               FrameLoopOutput* o) {
+               mapping::VoxelGrid* grid, ProgressLine* progress, FrameLoopOutput* o) {
   const bool has_gt = !seq.ground_truth.empty();
   std::size_t imu_i = 0;
   for (std::size_t i = 0; i < n_frames; ++i) {
+    progress->Update(static_cast<int>(i));
     const datasets::StereoFrame& f = seq.frames[i];
     vision::PoseSourceInput in;
     in.t_ns = f.t_ns;
@@ -117,10 +125,21 @@ void RunFrames(const datasets::StereoSequence& seq, const vision::Rectifier& rec
     if (e->inertial_only) ++o->inertial;
     const char* status = FrameStatusName(*e);
     ++o->status_counts[status];
+    ++o->vo_status_counts[vision::ToString(e->status)];
     o->vo_ms.push_back(e->timings.total_ms);
     o->matches.push_back(e->stats.circular_matches + e->stats.reloc_matches);
     o->inliers.push_back(e->stats.inliers);
     o->cloud.insert(o->cloud.end(), e->points_W.begin(), e->points_W.end());
+    o->cloud_counts.push_back(static_cast<int>(e->points_W.size()));
+    o->camera_origins_W.push_back(e->camera_origin_W);
+    if (!e->points_W.empty()) {
+      const mapping::InsertStats st = grid->InsertPoints(e->points_W, e->camera_origin_W, f.t_ns, 0.0);
+      o->map_insert.points += st.points;
+      o->map_insert.skipped_nonfinite += st.skipped_nonfinite;
+      o->map_insert.skipped_range += st.skipped_range;
+      o->map_insert.counted += st.counted;
+      o->map_insert.time_ms += st.time_ms;
+    }
     o->frames_csv += fmt::format("{:.9f},{},{},{},{},{},{},{:.3f},{}\n", t_s, e->mode, e->degraded ? 1 : 0,
                                  e->stats.features_left, e->stats.circular_matches, e->stats.reloc_matches,
                                  e->stats.inliers, e->timings.total_ms, status);
@@ -142,6 +161,13 @@ void AddAccuracy(const datasets::Trajectory& gt, const datasets::Trajectory& est
   if (path > 0) {
     m["end_drift_pct"] = 100.0 * m["end_drift_m"].get<double>() / path;
     m["rot_drift_deg_per_m"] = m["end_rot_drift_deg"].get<double>() / path;
+  }
+  const datasets::KittiSegmentErrors kitti = datasets::ComputeKittiSegmentErrors(gt.T_W_B, est.T_W_B);
+  if (kitti.segments > 0) {
+    m["kitti_t_rel_pct"] = kitti.t_rel_pct;
+    m["kitti_r_rel_deg_per_100m"] = kitti.r_rel_deg_per_100m;
+    m["kitti_segments"] = kitti.segments;
+    m["kitti_segment_lengths_m"] = kitti.lengths_m;
   }
   datasets::TrajectoryEvalOptions eo;
   eo.alignment = datasets::Alignment::kNone;
@@ -173,6 +199,18 @@ void AddAccuracy(const datasets::Trajectory& gt, const datasets::Trajectory& est
 
 }  // namespace
 
+mapping::VoxelGridOptions MapOptions(const ReplayOptions& o) {
+  mapping::VoxelGridOptions g;
+  g.resolution_m = o.map_resolution_m;
+  g.max_range_m = o.map_max_range_m;
+  g.obstacle_threshold = 1;
+  g.initial_state = mapping::CellState::kUnknown;
+  g.ray_clearing = true;
+  g.update_distance_field = false;  // the distance field is not exported
+  g.max_distance_m = 0.5;
+  return g;
+}
+
 Status ReplayOptions::Validate() const {
   if (dataset.empty()) return Status::InvalidInput("replay: no dataset given");
   if (format != "euroc" && format != "kitti") {
@@ -180,6 +218,9 @@ Status ReplayOptions::Validate() const {
   }
   if (out.empty()) return Status::InvalidInput("replay: no output folder given");
   if (max_frames < 0) return Status::InvalidInput("--max-frames must be >= 0");
+  if (Status s = MapOptions(*this).Validate(); !s.ok()) {
+    return Status::InvalidInput(fmt::format("--resolution / --max-range: {}", s.message()));
+  }
   if (window_keyframes == 1 || window_keyframes < -1) {
     return Status::InvalidInput("--window-keyframes must be -1, 0 or >= 2");
   }
@@ -247,7 +288,10 @@ ReplaySummary RunReplayPipeline(const ReplayOptions& opt) {
   StagedDirectory& staged = *staged_or;
 
   FrameLoopOutput o;
-  RunFrames(seq, rect, imu, n_frames, &vo, &o);
+  mapping::VoxelGrid grid(MapOptions(opt));
+  ProgressLine progress(stderr, ProgressStyleFor(stderr, opt.quiet), "asv replay", static_cast<int>(n_frames));
+  RunFrames(seq, rect, imu, n_frames, &vo, &grid, &progress, &o);
+  progress.Finish(static_cast<int>(n_frames));
   if (o.est.empty() && !o.first_read_error.empty() && o.skipped == static_cast<int>(n_frames)) {
     // Not one frame could be read: the dataset is bad input (exit 2), the first failure names its file.
     return Fail(ReplayStatus::kInvalidInput,
@@ -272,6 +316,10 @@ ReplaySummary RunReplayPipeline(const ReplayOptions& opt) {
   m["imu_samples"] = o.imu_samples;
   m["inertial_frames"] = o.inertial;
   m["status_counts"] = o.status_counts;
+  for (const char* s : {"tracked", "relocalised", "reinitialised", "lost"}) {
+    const auto it = o.vo_status_counts.find(s);
+    m[fmt::format("{}_frames", s)] = it == o.vo_status_counts.end() ? 0 : it->second;
+  }
   m["matches_median"] = Percentile(o.matches, 0.5);
   m["inliers_median"] = Percentile(o.inliers, 0.5);
   m["vo_ms_median"] = Percentile(o.vo_ms, 0.5);
@@ -287,11 +335,27 @@ ReplaySummary RunReplayPipeline(const ReplayOptions& opt) {
   if (ws.ok()) ws = WriteFileAtomic(dir / "metrics.json", JsonText(m, 2) + "\n");
   if (ws.ok()) ws = WriteFileAtomic(dir / "frames.csv", o.frames_csv);
   if (ws.ok()) ws = WriteFileAtomic(dir / "cloud.pcd", FormatPcd(o.cloud));
+  if (ws.ok()) {
+    auto map_stats = WriteVoxelMapFiles(grid, dir, ObstacleCloudFile::kSkip);
+    if (map_stats.ok()) {
+      nlohmann::json& j = *map_stats;
+      j["points"] = o.map_insert.points;
+      j["skipped_nonfinite"] = o.map_insert.skipped_nonfinite;
+      j["skipped_range"] = o.map_insert.skipped_range;
+      j["insert_ms"] = o.map_insert.time_ms;
+      j["frames"] = o.est.size();
+      ws = WriteFileAtomic(dir / "stats.json", JsonText(j, 2) + "\n");
+    } else {
+      ws = map_stats.status();
+    }
+  }
   if (ws.ok()) ws = staged.Commit();
   if (!ws.ok()) return Fail(ReplayStatus::kIoError, ws);
   r.status = ReplayStatus::kCompleted;
   r.error = Status::Ok();
   r.trajectory = std::move(o.est);
+  r.cloud_counts = std::move(o.cloud_counts);
+  r.camera_origins_W = std::move(o.camera_origins_W);
   r.used_imu = vo.inertial();
   r.frames = static_cast<int>(n_frames);
   r.skipped_frames = o.skipped;

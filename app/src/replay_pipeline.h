@@ -4,14 +4,24 @@
 // through a StagedDirectory):
 //   trajectory.tum  estimated body poses; the first is the ground truth's at
 //                   that time when the dataset has ground truth, else identity
-//   metrics.json    frames, vo_failures (frames without an accepted VO
-//                   measurement), degraded_frames, skipped_frames, imu,
-//                   status_counts, matches / inliers / vo_ms figures; with
-//                   ground truth ATE / RPE and the end-point drift (unaligned,
-//                   from the known start)
+//   metrics.json    frames, vo_failures (frames after the first without an
+//                   accepted VO measurement: re-initialised, lost, rejected),
+//                   tracked_frames / relocalised_frames /
+//                   reinitialised_frames / lost_frames, degraded_frames,
+//                   skipped_frames, imu, status_counts, matches / inliers /
+//                   vo_ms figures; with ground truth ATE / RPE, the end-point
+//                   drift (unaligned, from the known start) and the KITTI
+//                   benchmark's segment errors kitti_t_rel_pct /
+//                   kitti_r_rel_deg_per_100m (datasets::ComputeKittiSegmentErrors)
 //   frames.csv      per frame: time, mode, degraded, features, matches,
 //                   inliers, ms, status (FrameStatusName)
 //   cloud.pcd       triangulated inlier points, world frame (ASCII PCD)
+//   map.bt, map.ot  the voxel grid (mapping::VoxelGrid, as `asv map build`
+//                   builds it: threshold 1, unknown initial state, rays
+//                   clearing free space) of every frame's triangulated inliers
+//                   inserted from that frame's estimated camera origin
+//   stats.json      the map's cubes by state and export counts (voxel_map_files.h)
+// Progress goes to standard error (progress_line.h) unless options.quiet.
 // A single unreadable frame is skipped with a warning and counted. EuRoC's
 // mav0/imu0 is used when present and options.use_imu; each frame gets the
 // samples with t in (previous frame, this frame].
@@ -19,11 +29,15 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include <nlohmann/json.hpp>
 
 #include "asv/core/status.h"
 #include "asv/datasets/trajectory.h"
+#include "asv/mapping/voxel_grid.h"
 #include "asv/vision/pose_source.h"
 
 namespace asv::app {
@@ -42,6 +56,11 @@ struct ReplayOptions {
   int keyframe_min_inliers = -1;
   int keyframe_points_from_tracks = -1;  // 1: from the inlier tracks; 0: whole-image stereo
   double max_disparity_px = -1.0;        // stereo and circular matching range; negative: the default
+  // The voxel map: cube edge and the farthest point inserted from its camera
+  // origin (metres), as `asv map build --resolution / --max-range`.
+  double map_resolution_m = 0.10;
+  double map_max_range_m = 10.0;
+  bool quiet = false;  // no progress on standard error
 
   Status Validate() const;
 };
@@ -59,10 +78,18 @@ struct ReplaySummary {
   Status error;               // ok when completed; else what went wrong (the command's exit code)
   nlohmann::json metrics;     // metrics.json's content
   datasets::Trajectory trajectory;  // estimated body poses (seconds)
+  // Per estimated frame (as trajectory): how many points it added to cloud.pcd
+  // (in frame order) and the camera origin they were triangulated from and
+  // inserted into the map from (W, metres).
+  std::vector<int> cloud_counts;
+  std::vector<Eigen::Vector3d> camera_origins_W;
   bool used_imu = false;
   int frames = 0;             // frames considered (after max_frames)
   int skipped_frames = 0;
 };
+
+// The voxel grid options of the replay's map (see the file comment).
+mapping::VoxelGridOptions MapOptions(const ReplayOptions& options);
 
 // The frames.csv status of a pose: "inertial" when the pose is the IMU
 // propagation alone, else the pose source's status (tracked, relocalised,

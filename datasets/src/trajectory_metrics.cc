@@ -233,6 +233,42 @@ Result<RpeResult> ComputeRpe(const std::vector<Transform>& ref, const std::vecto
   return r;
 }
 
+KittiSegmentErrors ComputeKittiSegmentErrors(const std::vector<Transform>& ref, const std::vector<Transform>& est) {
+  ASV_CHECK(ref.size() == est.size(), "KITTI segment errors need associated pose lists of equal size");
+  KittiSegmentErrors out;
+  std::vector<double> dist(ref.size(), 0.0);
+  for (std::size_t i = 1; i < ref.size(); ++i) {
+    dist[i] = dist[i - 1] + (ref[i].translation() - ref[i - 1].translation()).norm();
+  }
+  const double path = dist.empty() ? 0.0 : dist.back();
+  if (path > 100.0) {
+    for (int k = 1; k <= 8; ++k) out.lengths_m.push_back(100.0 * k);
+  } else {
+    out.lengths_m.push_back(10.0);
+  }
+  double t_sum = 0.0, r_sum = 0.0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    for (const double len : out.lengths_m) {
+      // The devkit's lastFrameFromSegmentLength: the first j with dist[j] > dist[i] + len.
+      const auto it = std::upper_bound(dist.begin() + i, dist.end(), dist[i] + len);
+      if (it == dist.end()) continue;
+      const std::size_t j = static_cast<std::size_t>(it - dist.begin());
+      const Eigen::Matrix4d Q_rel = RigidInverse(ref[i].matrix()) * ref[j].matrix();
+      const Eigen::Matrix4d P_rel = RigidInverse(est[i].matrix()) * est[j].matrix();
+      const Eigen::Matrix4d E = RigidInverse(P_rel) * Q_rel;
+      const double c = std::clamp((E.topLeftCorner<3, 3>().trace() - 1.0) / 2.0, -1.0, 1.0);
+      t_sum += E.topRightCorner<3, 1>().norm() / len;
+      r_sum += std::acos(c) / len;
+      ++out.segments;
+    }
+  }
+  if (out.segments > 0) {
+    out.t_rel_pct = 100.0 * t_sum / static_cast<double>(out.segments);
+    out.r_rel_deg_per_100m = 100.0 * RadToDeg(r_sum / static_cast<double>(out.segments));
+  }
+  return out;
+}
+
 Result<TrajectoryEvaluation> EvaluateTrajectory(const Trajectory& ref, const Trajectory& est,
                                                 const TrajectoryEvalOptions& options) {
   ASV_RETURN_IF_ERROR(options.Validate());

@@ -215,4 +215,46 @@ TEST(TrajectoryMetrics, RejectsDegenerateInput) {
 }
 
 }  // namespace
+// A straight drive along x in steps of step_m; the estimate's translation
+// scaled by `scale` and its yaw drifting by yaw_rad_per_m.
+std::pair<std::vector<Transform>, std::vector<Transform>> StraightDrive(int n, double step_m, double scale,
+                                                                        double yaw_rad_per_m) {
+  std::vector<Transform> ref, est;
+  for (int i = 0; i < n; ++i) {
+    const double x = step_m * i;
+    ref.push_back(MakeTransform(Eigen::Quaterniond::Identity(), Eigen::Vector3d(x, 0, 0)));
+    est.push_back(MakeTransform(Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad_per_m * x, Eigen::Vector3d::UnitZ())),
+                                Eigen::Vector3d(scale * x, 0, 0)));
+  }
+  return {ref, est};
+}
+
+TEST(KittiSegmentErrors, AScaleErrorOfTwoPercentIsTwoPercentOverTheBenchmarksLengths) {
+  // 249 m in 1 m steps: the 100 and 200 m segments fit. A segment ends at the
+  // first frame beyond L (the devkit's rule), 1 m past it here, so the error
+  // per metre of L is 2 % * (L + 1) / L: between 2.0 and 2.02 %.
+  const auto [ref, est] = StraightDrive(250, 1.0, 1.02, 0.0);
+  const KittiSegmentErrors e = ComputeKittiSegmentErrors(ref, est);
+  EXPECT_EQ(e.lengths_m, (std::vector<double>{100, 200, 300, 400, 500, 600, 700, 800}));
+  EXPECT_EQ(e.segments, (250u - 101u) + (250u - 201u));
+  EXPECT_GT(e.t_rel_pct, 2.0);
+  EXPECT_LT(e.t_rel_pct, 2.02);
+  EXPECT_NEAR(e.r_rel_deg_per_100m, 0.0, 1e-9);
+}
+
+TEST(KittiSegmentErrors, ShortSequencesUseTenMetreSegmentsFromEveryFrame) {
+  // 59.5 m in 0.5 m steps: 10 m segments end 10.5 m on, so the frames 0..98
+  // start one (99 segments); a yaw drift of 0.01 rad/m gives 0.105 rad per
+  // segment, 0.0105 rad per metre of L.
+  const auto [ref, est] = StraightDrive(120, 0.5, 1.0, 0.01);
+  const KittiSegmentErrors e = ComputeKittiSegmentErrors(ref, est);
+  EXPECT_EQ(e.lengths_m, std::vector<double>{10.0});
+  EXPECT_EQ(e.segments, 99u);
+  EXPECT_NEAR(e.r_rel_deg_per_100m, RadToDeg(0.0105 * 100.0), 1e-6);
+  // No frame: no segment, zero means.
+  const KittiSegmentErrors none = ComputeKittiSegmentErrors({}, {});
+  EXPECT_EQ(none.segments, 0u);
+  EXPECT_EQ(none.t_rel_pct, 0.0);
+}
+
 }  // namespace asv::datasets

@@ -93,6 +93,23 @@ struct RpeResult {
 Result<RpeResult> ComputeRpe(const std::vector<Transform>& ref, const std::vector<Transform>& est,
                              const RpeOptions& options);
 
+// The KITTI odometry benchmark's segment errors (devkit evaluate_odometry.cpp,
+// calcSequenceErrors): for every first frame i and every segment length L, the
+// last frame j is the first whose reference path length from i exceeds L; the
+// error E = (P_i^-1 P_j)^-1 (Q_i^-1 Q_j) of the estimate P against the
+// reference Q gives |t(E)| / L and angle(E) / L. The lengths are the
+// benchmark's 100, 200, ..., 800 m when the reference path holds at least one
+// 100 m segment, else 10 m (a short sequence). The devkit starts segments
+// every 10th frame; here every frame starts one (more segments, same
+// expectation). Poses are associated lists of equal size (ref[i] with est[i]).
+struct KittiSegmentErrors {
+  std::vector<double> lengths_m;  // the segment lengths used
+  std::size_t segments = 0;       // segments that fit (0: none; the means are then 0)
+  double t_rel_pct = 0.0;         // mean of |t(E)| / L, percent
+  double r_rel_deg_per_100m = 0.0;  // mean of angle(E) / L, degrees per 100 m
+};
+KittiSegmentErrors ComputeKittiSegmentErrors(const std::vector<Transform>& ref, const std::vector<Transform>& est);
+
 struct TrajectoryEvalOptions {
   Alignment alignment = Alignment::kSe3;
   double max_time_diff_s = 0.01;  // evo's default
