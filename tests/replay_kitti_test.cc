@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <octomap/OcTree.h>
 
+#include "cli_runner.h"
 #include "replay_pipeline.h"
 
 namespace {
@@ -147,6 +148,19 @@ TEST_F(ReplayKitti, MetricsCountEveryFrameByStatusAndGiveTheKittiSegmentErrors) 
   // About 1 % drift (the end-point error, bench/RESULTS.md): well below 5 %.
   EXPECT_GT(m["kitti_t_rel_pct"].get<double>(), 0.0);
   EXPECT_LT(m["kitti_t_rel_pct"].get<double>(), 5.0);
+}
+
+TEST(BenchVoDataset, TimesARecordedSequenceAndRefusesAMissingOne) {
+  const auto r = asv::testing::RunAsv("bench vo --dataset " + kSnippet.string() + " --frames 6 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output();
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"].get<int>(), 5);  // the first frame (no motion) is not timed
+  EXPECT_EQ(j["dataset"], kSnippet.string());
+  EXPECT_GT(j["inliers_median"].get<double>(), 20.0);
+  EXPECT_GT(j["vo_ms_median"].get<double>(), 0.0);
+  const auto bad = asv::testing::RunAsv("bench vo --dataset /nonexistent/seq --format kitti --json");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("/nonexistent/seq"), std::string::npos) << bad.err;
 }
 
 }  // namespace

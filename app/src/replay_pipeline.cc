@@ -241,36 +241,41 @@ const char* FrameStatusName(const vision::PoseEstimate& e) {
   return e.inertial_only ? "inertial" : vision::ToString(e.status);
 }
 
-ReplaySummary RunReplayPipeline(const ReplayOptions& opt) {
-  if (Status s = opt.Validate(); !s.ok()) return Fail(ReplayStatus::kInvalidInput, s);
+Result<ReplayInput> OpenReplayDataset(const ReplayOptions& opt) {
   auto seq_or = opt.format == "euroc" ? datasets::ReadEuroc(opt.dataset) : datasets::ReadKittiOdometry(opt.dataset);
   // Every reader failure is bad input here (missing folder, calibration, csv).
-  if (!seq_or.ok()) return Fail(ReplayStatus::kInvalidInput, Status::InvalidInput(seq_or.status().message()));
-  const datasets::StereoSequence& seq = *seq_or;
-  if (seq.frames.empty()) {
-    return Fail(ReplayStatus::kInvalidInput,
-                Status::InvalidInput(fmt::format("{}: the sequence has no stereo frames", opt.dataset)));
+  if (!seq_or.ok()) return Status::InvalidInput(seq_or.status().message());
+  if (seq_or->frames.empty()) {
+    return Status::InvalidInput(fmt::format("{}: the sequence has no stereo frames", opt.dataset));
   }
   std::vector<ImuSample> imu;
-  if (opt.use_imu && seq.format == "euroc") {
+  if (opt.use_imu && seq_or->format == "euroc") {
     auto imu_or = datasets::ReadEurocImu(opt.dataset);
     if (imu_or.ok()) {
       imu = std::move(imu_or->samples);
     } else if (imu_or.status().code() != StatusCode::kNotFound) {
-      return Fail(ReplayStatus::kInvalidInput, Status::InvalidInput(imu_or.status().message()));
+      return Status::InvalidInput(imu_or.status().message());
     }
   }
   const fs::path cam_dir(opt.dataset);
-  auto c0 = vision::FromDatasetCalibration(seq.cam0, (cam_dir / "cam0 calibration").string());
-  if (!c0.ok()) return Fail(ReplayStatus::kInvalidInput, c0.status());
-  auto c1 = vision::FromDatasetCalibration(seq.cam1, (cam_dir / "cam1 calibration").string());
-  if (!c1.ok()) return Fail(ReplayStatus::kInvalidInput, c1.status());
+  auto c0 = vision::FromDatasetCalibration(seq_or->cam0, (cam_dir / "cam0 calibration").string());
+  if (!c0.ok()) return c0.status();
+  auto c1 = vision::FromDatasetCalibration(seq_or->cam1, (cam_dir / "cam1 calibration").string());
+  if (!c1.ok()) return c1.status();
   auto rect_or = vision::Rectifier::Create(vision::StereoCalibration{*c0, *c1});
   if (!rect_or.ok()) {
-    return Fail(ReplayStatus::kInvalidInput,
-                Status::InvalidInput(fmt::format("{}: calibration: {}", opt.dataset, rect_or.status().message())));
+    return Status::InvalidInput(fmt::format("{}: calibration: {}", opt.dataset, rect_or.status().message()));
   }
-  const vision::Rectifier& rect = *rect_or;
+  return ReplayInput{std::move(seq_or).value(), std::move(rect_or).value(), std::move(imu)};
+}
+
+ReplaySummary RunReplayPipeline(const ReplayOptions& opt) {
+  if (Status s = opt.Validate(); !s.ok()) return Fail(ReplayStatus::kInvalidInput, s);
+  auto input = OpenReplayDataset(opt);
+  if (!input.ok()) return Fail(ReplayStatus::kInvalidInput, input.status());
+  const datasets::StereoSequence& seq = input->seq;
+  const std::vector<ImuSample>& imu = input->imu;
+  const vision::Rectifier& rect = input->rect;
 
   const std::size_t n_frames = opt.max_frames > 0 ? std::min<std::size_t>(seq.frames.size(), opt.max_frames)
                                                   : seq.frames.size();

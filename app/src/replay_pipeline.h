@@ -38,7 +38,9 @@
 #include "asv/core/status.h"
 #include "asv/datasets/trajectory.h"
 #include "asv/mapping/voxel_grid.h"
+#include "asv/datasets/sequence.h"
 #include "asv/vision/pose_source.h"
+#include "asv/vision/rectification.h"
 
 namespace asv::app {
 
@@ -87,6 +89,18 @@ struct ReplaySummary {
   int frames = 0;             // frames considered (after max_frames)
   int skipped_frames = 0;
 };
+
+// What a replay reads before its first frame: the sequence (frames as file
+// paths), its rectifier and the IMU samples (EuRoC imu0 when present and
+// options.use_imu; else none).
+struct ReplayInput {
+  datasets::StereoSequence seq;
+  vision::Rectifier rect;
+  std::vector<ImuSample> imu;
+};
+// InvalidInput naming the file for a missing or malformed dataset,
+// calibration or IMU file; the sequence has at least one frame.
+Result<ReplayInput> OpenReplayDataset(const ReplayOptions& options);
 
 // The voxel grid options of the replay's map (see the file comment).
 mapping::VoxelGridOptions MapOptions(const ReplayOptions& options);
