@@ -114,4 +114,19 @@ TEST_F(EvalTraj, BadFilesExitTwoNamingFileAndLine) {
   EXPECT_NE(r.err.find("no pose pairs"), std::string::npos) << r.err;
 }
 
+// An estimate with one repeated time stamp (as real estimators write after a
+// relocalisation) is evaluated as evo evaluates it: the first pose of the
+// stamp is associated, the repeat is left out and counted.
+TEST_F(EvalTraj, ARepeatedEstimateStampIsDroppedNotRefused) {
+  std::ofstream(dir_ / "gt.tum") << "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n2 2 0 0 0 0 0 1\n3 3 0 0 0 0 0 1\n";
+  std::ofstream(dir_ / "est.tum") << "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n1 5 5 5 0 0 0 1\n2 2 0 0 0 0 0 1\n"
+                                     "3 3 0 0 0 0 0 1\n";
+  const RunResult r = Run("--gt " + (dir_ / "gt.tum").string() + " --est " + (dir_ / "est.tum").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["n_matched"].get<int>(), 4);
+  EXPECT_EQ(j["duplicate_stamps_dropped"]["est"].get<int>(), 1);
+  EXPECT_NEAR(j["ate"]["rmse"].get<double>(), 0.0, 1e-9);  // the repeat (5, 5, 5) is not used
+}
+
 }  // namespace

@@ -115,6 +115,8 @@ int RunEvalTraj(const EvalTrajArgs& a) {
       {"n_gt", ev->n_ref},
       {"n_est", ev->n_est},
       {"n_matched", ev->n_matched},
+      {"duplicate_stamps_dropped",
+       {{"gt", traj[0].duplicate_stamps_dropped}, {"est", traj[1].duplicate_stamps_dropped}}},
       {"max_time_diff_s", a.max_time_diff_s},
       {"alignment", ds::AlignmentName(ev->alignment)},
       {"scale", ev->T_ref_est.scale},

@@ -276,6 +276,7 @@ ReplaySummary RunReplayPipeline(const ReplayOptions& opt) {
   const datasets::StereoSequence& seq = input->seq;
   const std::vector<ImuSample>& imu = input->imu;
   const vision::Rectifier& rect = input->rect;
+  if (seq.times_assumed) spdlog::warn("asv replay: {}: no times.txt, frames taken at 10 Hz", opt.dataset);
 
   const std::size_t n_frames = opt.max_frames > 0 ? std::min<std::size_t>(seq.frames.size(), opt.max_frames)
                                                   : seq.frames.size();
@@ -331,6 +332,7 @@ ReplaySummary RunReplayPipeline(const ReplayOptions& opt) {
   m["vo_ms_p95"] = Percentile(o.vo_ms, 0.95);
   m["cloud_points"] = o.cloud.size();
   m["rectified_input"] = rect.is_identity();
+  m["times_assumed_10hz"] = seq.times_assumed;
   if (!seq.ground_truth.empty() && o.gt_at_frames.size() == o.est.size() && o.est.size() >= 2) {
     AddAccuracy(o.gt_at_frames, o.est, &m);
   }

@@ -25,15 +25,32 @@ Result<KittiCalibration> ReadKittiCalibration(const fs::path& path) {
   KittiCalibration calib;
   bool seen[4] = {false, false, false, false};
   std::vector<double> v;
+  int labelled = 0, unlabelled = 0;
   for (const auto& line : SplitLines(*text, '#')) {
     const std::size_t colon = line.text.find(':');
+    int k = 0;
+    std::string_view values;
     if (colon == std::string_view::npos) {
-      return LineError(path, line.number, "expected 'NAME: values'");
+      // An unlabelled row: the next of P0..P3.
+      if (SplitFields(line.text, ' ').size() != 12) {
+        return LineError(path, line.number, "expected 'NAME: values' or a row of 12 numbers (P0..P3 in order)");
+      }
+      if (labelled > 0 || unlabelled == 4) {
+        return LineError(path, line.number,
+                         labelled > 0 ? "a row without a label after labelled rows (P0: ...)"
+                                      : "more than four unlabelled rows (P0..P3)");
+      }
+      k = unlabelled++;
+      values = line.text;
+    } else {
+      const std::string_view key = line.text.substr(0, colon);
+      if (key.size() != 2 || key[0] != 'P' || key[1] < '0' || key[1] > '3') continue;  // Tr:, R_rect, ...
+      if (unlabelled > 0) return LineError(path, line.number, "a labelled row after unlabelled rows");
+      ++labelled;
+      k = key[1] - '0';
+      values = line.text.substr(colon + 1);
     }
-    const std::string_view key = line.text.substr(0, colon);
-    if (key.size() != 2 || key[0] != 'P' || key[1] < '0' || key[1] > '3') continue;  // Tr:, R_rect, ...
-    const int k = key[1] - '0';
-    const auto f = SplitFields(line.text.substr(colon + 1), ' ');
+    const auto f = SplitFields(values, ' ');
     if (f.size() != 12) {
       return LineError(path, line.number, fmt::format("P{} needs 12 values (3 x 4), got {}", k, f.size()));
     }
@@ -70,16 +87,30 @@ Result<StereoSequence> ReadKittiOdometry(const fs::path& sequence_dir, const fs:
   }
 
   const fs::path times_path = sequence_dir / "times.txt";
-  if (!fs::is_regular_file(times_path, ec)) {
-    return Status::NotFound(fmt::format("{}: file not found", times_path.string()));
-  }
-  auto times_text = internal::ReadText(times_path);
-  if (!times_text.ok()) return times_text.status();
   StereoSequence seq;
   seq.format = "kitti";
   seq.root = sequence_dir;
   seq.rectified = true;
-  for (const auto& line : SplitLines(*times_text, '#')) {
+  if (!fs::exists(times_path, ec)) {
+    // No time stamps: the consecutive left images from 000000.png at 10 Hz.
+    seq.times_assumed = true;
+    for (std::size_t i = 0;; ++i) {
+      const std::string name = fmt::format("{:06d}.png", i);
+      if (!fs::is_regular_file(sequence_dir / "image_0" / name, ec)) break;
+      seq.frames.push_back({static_cast<SimTimeNs>(i) * 100'000'000, sequence_dir / "image_0" / name,
+                            sequence_dir / "image_1" / name});
+    }
+    if (seq.frames.empty()) {
+      return Status::NotFound(fmt::format("{}: no times.txt and no image_0/000000.png", sequence_dir.string()));
+    }
+  }
+  std::string times_text;
+  if (!seq.times_assumed) {
+    auto t = internal::ReadText(times_path);
+    if (!t.ok()) return t.status();
+    times_text = std::move(t).value();
+  }
+  for (const auto& line : SplitLines(times_text, '#')) {
     double t = 0.0;
     if (!internal::ParseDouble(line.text, &t) || t < 0 || !FitsSimTime(t)) {
       return LineError(times_path, line.number,

@@ -122,4 +122,44 @@ TEST(KittiReader, MalformedCalibrationAndTimesNameFileAndLine) {
 }
 
 }  // namespace
+// Some releases and tools write calib.txt as bare rows (P0..P3 in order),
+// and some sequences come without times.txt: the reader takes both, and a
+// colour PNG is read as grey.
+TEST(KittiReader, UnlabelledCalibrationRowsMissingTimesAndColourImages) {
+  TempDir tmp;
+  const auto seq_dir = WriteFixture(tmp.path(), true);
+  std::string bare;
+  const std::string calib(kCalib);
+  for (std::size_t pos = 0; pos < calib.size();) {
+    const std::size_t end = calib.find('\n', pos);
+    const std::string row = calib.substr(pos, end - pos);
+    pos = end + 1;
+    if (row.rfind("Tr:", 0) != 0) bare += row.substr(row.find(':') + 2) + "\n";
+  }
+  WriteText(seq_dir / "calib.txt", bare);
+  std::filesystem::remove(seq_dir / "times.txt");
+  cv::imwrite((seq_dir / "image_0" / "000001.png").string(), cv::Mat(32, 64, CV_8UC3, cv::Scalar(10, 10, 10)));
+  auto seq = ReadKittiOdometry(seq_dir);
+  ASSERT_TRUE(seq.ok()) << seq.status().message();
+  EXPECT_TRUE(seq->times_assumed);
+  ASSERT_EQ(seq->frames.size(), 3u);
+  EXPECT_EQ(seq->frames[2].t_ns, 200'000'000);  // 10 Hz
+  EXPECT_NEAR(seq->BaselineM(), 386.1448 / 718.856, 1e-9);
+  ASSERT_EQ(seq->ground_truth.size(), 3u);
+  cv::Mat grey;
+  ASSERT_TRUE(LoadGrayImage(seq->frames[1].left, &grey).ok());
+  EXPECT_EQ(grey.type(), CV_8UC1);
+
+  // Labelled and unlabelled rows mixed, or a fifth bare row: refused, naming the line.
+  WriteText(seq_dir / "calib.txt", std::string(kCalib).substr(0, std::string(kCalib).find("P2:")) +
+                                       bare.substr(0, bare.find('\n') + 1));
+  auto mixed = ReadKittiCalibration(seq_dir / "calib.txt");
+  ASSERT_FALSE(mixed.ok());
+  EXPECT_NE(mixed.status().message().find("calib.txt:3:"), std::string::npos) << mixed.status().message();
+  WriteText(seq_dir / "calib.txt", bare + bare.substr(0, bare.find('\n') + 1));
+  auto five = ReadKittiCalibration(seq_dir / "calib.txt");
+  ASSERT_FALSE(five.ok());
+  EXPECT_NE(five.status().message().find("calib.txt:5:"), std::string::npos) << five.status().message();
+}
+
 }  // namespace asv::datasets

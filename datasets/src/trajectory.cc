@@ -77,8 +77,14 @@ Result<Trajectory> ReadTumTrajectory(const fs::path& path) {
     if (std::abs(q.norm() - 1.0) > kQuatNormTolerance) {
       return LineError(path, line.number, fmt::format("quaternion norm {} is not 1", q.norm()));
     }
+    if (!traj.empty() && v[0] == traj.t_s.back()) {
+      // A repeated stamp (estimators write one after a reset or a relocalisation):
+      // as evo, the first pose of a stamp is the one associated.
+      ++traj.duplicate_stamps_dropped;
+      continue;
+    }
     if (!traj.empty() && !(v[0] > traj.t_s.back())) {
-      return LineError(path, line.number, "time stamps must increase");
+      return LineError(path, line.number, "time stamps must not decrease");
     }
     traj.Add(v[0], MakeTransform(q, Eigen::Vector3d(v[1], v[2], v[3])));
   }

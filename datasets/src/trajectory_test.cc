@@ -63,7 +63,7 @@ TEST(TumTrajectory, MalformedLinesNameFileAndLine) {
   for (const Case& c : {Case{"2.0 1 2 3 0 0 1\n", "expected 8 values"},
                         Case{"2.0 1 2 nan 0 0 0 1\n", "column 4"},
                         Case{"2.0 1 2 3 0 0 0 2\n", "quaternion norm"},
-                        Case{"0.5 1 2 3 0 0 0 1\n", "increase"}}) {
+                        Case{"0.5 1 2 3 0 0 0 1\n", "must not decrease"}}) {
     WriteText(path, head + c.line);
     auto t = ReadTumTrajectory(path);
     ASSERT_FALSE(t.ok()) << c.line;
@@ -74,6 +74,18 @@ TEST(TumTrajectory, MalformedLinesNameFileAndLine) {
   WriteText(path, "# only a comment\n");
   EXPECT_FALSE(ReadTumTrajectory(path).ok());
   EXPECT_EQ(ReadTumTrajectory(tmp.path() / "missing.tum").status().code(), StatusCode::kNotFound);
+}
+
+TEST(TumTrajectory, ARepeatedStampKeepsTheFirstPoseAndIsCounted) {
+  TempDir tmp;
+  const auto path = tmp.path() / "dup.tum";
+  WriteText(path, "1.0 1 0 0 0 0 0 1\n2.0 2 0 0 0 0 0 1\n2.0 9 9 9 0 0 0 1\n3.0 3 0 0 0 0 0 1\n");
+  auto t = ReadTumTrajectory(path);
+  ASSERT_TRUE(t.ok()) << t.status().message();
+  ASSERT_EQ(t->size(), 3u);
+  EXPECT_EQ(t->duplicate_stamps_dropped, 1u);
+  EXPECT_EQ(t->T_W_B[1].translation().x(), 2.0);
+  EXPECT_EQ(t->t_s[2], 3.0);
 }
 
 TEST(KittiPoses, WriteThenReadRoundTripsByIndex) {

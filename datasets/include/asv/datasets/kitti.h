@@ -5,8 +5,15 @@
 //   <root>/sequences/NN/image_1/000000.png ...   right grayscale, rectified
 //   <root>/sequences/NN/calib.txt   "P0: 12 numbers" ... "P3: ..." (3 x 4 projection
 //                                   matrices of the rectified cameras, row-major;
-//                                   other lines such as "Tr:" are ignored)
-//   <root>/sequences/NN/times.txt   one time stamp per frame, seconds
+//                                   other lines such as "Tr:" are ignored), or the
+//                                   same rows of 12 numbers without the labels
+//                                   (taken as P0, P1, ... in order; not mixed
+//                                   with labelled rows)
+//   <root>/sequences/NN/times.txt   optional: one time stamp per frame, seconds;
+//                                   without it the frames are the consecutive
+//                                   image_0/NNNNNN.png from 000000 at 10 Hz from
+//                                   t = 0 (StereoSequence::times_assumed)
+//   Images: 8-bit grayscale or colour PNGs (colour is converted to grey).
 //   <root>/poses/NN.txt             optional ground truth: 3 x 4 pose of camera 0
 //                                   in the first camera frame, one line per frame
 // Frames: KITTI's body frame is camera 0 (x right, y down, z forward), so

@@ -68,6 +68,9 @@ struct StereoSequence {
   // Ground truth body poses in time order (empty when the sequence has none).
   std::vector<PoseStamped> ground_truth;
   std::vector<DepthFrame> depth;
+  // True when the reader had no time stamps and assumed them (KITTI without
+  // times.txt: 10 Hz from t = 0, the benchmark's camera rate).
+  bool times_assumed = false;
 
   // Baseline of the rig, metres: |t| of T_C0_C1 = T_B_S(cam0)^-1 * T_B_S(cam1).
   double BaselineM() const;

@@ -28,6 +28,9 @@ struct Trajectory {
   std::vector<double> t_s;
   std::vector<Transform> T_W_B;
   bool has_timestamps = true;
+  // Poses a reader left out because their time stamp repeated the previous
+  // one (the first pose of a stamp is kept, as evo keeps it).
+  std::size_t duplicate_stamps_dropped = 0;
 
   std::size_t size() const { return T_W_B.size(); }
   bool empty() const { return T_W_B.empty(); }
