@@ -120,6 +120,9 @@ TEST_F(ReplayKitti, MapBtLoadsInOctoMapWithObstaclesAtThePointsAndFreeSpaceBefor
       ++free;
     }
   }
+  RecordProperty("ray_midpoints", static_cast<int>(samples));
+  RecordProperty("ray_midpoints_free", static_cast<int>(free));
+  RecordProperty("obstacle_cubes", static_cast<int>(occupied));
   ASSERT_GT(samples, 200u);
   EXPECT_EQ(unknown, 0u);
   EXPECT_GE(static_cast<double>(free) / samples, 0.95) << free << " of " << samples;

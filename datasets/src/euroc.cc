@@ -477,7 +477,10 @@ Result<StereoSequence> ReadEuroc(const fs::path& dir) {
   seq.unmatched_right = static_cast<int>(right->size()) - static_cast<int>(seq.frames.size());
 
   const fs::path gt_csv = mav0 / "state_groundtruth_estimate0" / "data.csv";
-  const fs::path vicon_csv = mav0 / "vicon0" / "data.csv";
+  // Motion capture: EuRoC's vicon0, or TUM-VI's mocap0 (its EuRoC-like export).
+  fs::path mocap_dir = mav0 / "vicon0";
+  if (!fs::is_regular_file(mocap_dir / "data.csv", ec)) mocap_dir = mav0 / "mocap0";
+  const fs::path vicon_csv = mocap_dir / "data.csv";
   if (fs::is_regular_file(gt_csv, ec)) {
     auto gt = ReadEurocGroundTruth(gt_csv);
     if (!gt.ok()) return gt.status();
@@ -485,9 +488,9 @@ Result<StereoSequence> ReadEuroc(const fs::path& dir) {
   } else if (fs::is_regular_file(vicon_csv, ec)) {
     auto gt = ReadEurocGroundTruth(vicon_csv);
     if (!gt.ok()) return gt.status();
-    // vicon0/sensor.yaml: T_BS places the marker frame S on the body.
+    // sensor.yaml (when present): T_BS places the marker frame S on the body.
     Transform T_B_S = Transform::Identity();
-    const fs::path vicon_yaml = mav0 / "vicon0" / "sensor.yaml";
+    const fs::path vicon_yaml = mocap_dir / "sensor.yaml";
     if (fs::is_regular_file(vicon_yaml, ec)) {
       auto yaml_text = ReadText(vicon_yaml);
       if (!yaml_text.ok()) return yaml_text.status();

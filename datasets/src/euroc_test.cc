@@ -115,6 +115,27 @@ TEST(EurocWriter, WithoutDepthWritesNoDepthFolderAndRejectsBadFrames) {
   EXPECT_TRUE(seq->depth.empty());
 }
 
+// TUM-VI's EuRoC-like export has its motion capture poses in mav0/mocap0
+// (no state_groundtruth_estimate0): they are the ground truth.
+TEST(EurocReader, TumViMocapFolderGivesTheGroundTruth) {
+  TempDir tmp;
+  const StereoRig rig = TestRig();
+  auto writer = EurocWriter::Create(tmp.path(), rig, 20.0);
+  ASSERT_TRUE(writer.ok()) << writer.status().ToString();
+  const cv::Mat img(rig.camera.height, rig.camera.width, CV_8UC1, cv::Scalar(100));
+  const Transform T = MakeTransform(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())),
+                                    Eigen::Vector3d(1, 2, 3));
+  ASSERT_TRUE(writer->Add(1'000'000'000, img, img, cv::Mat(), T).ok());
+  ASSERT_TRUE(writer->Add(1'050'000'000, img, img, cv::Mat(), T).ok());
+  ASSERT_TRUE(writer->Finish().ok());
+  const auto mav0 = tmp.path() / "mav0";
+  std::filesystem::rename(mav0 / "state_groundtruth_estimate0", mav0 / "mocap0");
+  auto seq = ReadEuroc(tmp.path());
+  ASSERT_TRUE(seq.ok()) << seq.status().ToString();
+  ASSERT_EQ(seq->ground_truth.size(), 2u);
+  EXPECT_TRUE(seq->ground_truth[1].T_W_B.isApprox(T, 1e-9));
+}
+
 TEST(EurocReader, ReadsTheRealV101Files) {
   auto seq = ReadEuroc(kEuroc);
   ASSERT_TRUE(seq.ok()) << seq.status().ToString();

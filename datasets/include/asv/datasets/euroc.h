@@ -94,7 +94,8 @@ Result<std::vector<EurocImageEntry>> ParseEurocImageCsv(std::string_view text, c
 // Reads a EuRoC sequence. `dir` is the folder holding mav0/, or mav0/ itself.
 // Needs cam0 and cam1 (data.csv and sensor.yaml). Ground truth is taken from
 // state_groundtruth_estimate0/data.csv when present, else from vicon0/data.csv
-// (marker pose, moved to the body with vicon0/sensor.yaml's T_BS); leica0 gives
+// or, in TUM-VI's EuRoC-like layout, mocap0/data.csv (marker pose, moved to the
+// body with that folder's sensor.yaml T_BS when it has one); leica0 gives
 // positions only and is not used. depth0 is read when present. Left and right frames are matched by equal
 // time stamps. A malformed csv line is an error naming file and line.
 Result<StereoSequence> ReadEuroc(const std::filesystem::path& dir);
