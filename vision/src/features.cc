@@ -15,18 +15,21 @@ namespace {
 // Shi-Tomasi response (smaller eigenvalue of the structure tensor) over a 5 x 5
 // window of the 8-bit Sobel images at (u, v). Precondition: 2 px inside.
 double MinEigen(const cv::Mat& du, const cv::Mat& dv, int u, int v) {
-  double sxx = 0.0, syy = 0.0, sxy = 0.0;
+  // Integer sums: each product is at most 128^2 and 25 of them fit in 32 bits;
+  // exact, so the same values as summing in double in any order.
+  int sxx_i = 0, syy_i = 0, sxy_i = 0;
   for (int y = v - 2; y <= v + 2; ++y) {
-    const std::uint8_t* rx = du.ptr<std::uint8_t>(y);
-    const std::uint8_t* ry = dv.ptr<std::uint8_t>(y);
-    for (int x = u - 2; x <= u + 2; ++x) {
-      const double gx = static_cast<double>(rx[x]) - 128.0;
-      const double gy = static_cast<double>(ry[x]) - 128.0;
-      sxx += gx * gx;
-      syy += gy * gy;
-      sxy += gx * gy;
+    const std::uint8_t* rx = du.ptr<std::uint8_t>(y) + (u - 2);
+    const std::uint8_t* ry = dv.ptr<std::uint8_t>(y) + (u - 2);
+    for (int x = 0; x < 5; ++x) {
+      const int gx = static_cast<int>(rx[x]) - 128;
+      const int gy = static_cast<int>(ry[x]) - 128;
+      sxx_i += gx * gx;
+      syy_i += gy * gy;
+      sxy_i += gx * gy;
     }
   }
+  const double sxx = sxx_i, syy = syy_i, sxy = sxy_i;
   const double tr = 0.5 * (sxx + syy);
   const double det = sxx * syy - sxy * sxy;
   return tr - std::sqrt(std::max(0.0, tr * tr - det));
