@@ -110,6 +110,26 @@ bool Convert(const YAML::Node& n, std::vector<double>* out, std::string* why) {
   return true;
 }
 template <>
+bool Convert(const YAML::Node& n, std::vector<std::string>* out, std::string* why) {
+  std::vector<std::string> v;
+  if (n.IsScalar()) {
+    v.push_back(n.Scalar());
+  } else if (n.IsSequence()) {
+    for (const auto& item : n) {
+      if (!item.IsScalar()) {
+        *why = "expected a value or a list of values";
+        return false;
+      }
+      v.push_back(item.Scalar());
+    }
+  } else {
+    *why = "expected a value or a list of values";
+    return false;
+  }
+  *out = std::move(v);
+  return true;
+}
+template <>
 bool Convert(const YAML::Node& n, Eigen::Vector3d* out, std::string* why) {
   std::vector<double> v;
   if (!Convert(n, &v, why)) return false;
@@ -303,6 +323,7 @@ void ConfigReader::Optional(const std::string& k, bool* o) { Get(k, o, false); }
 void ConfigReader::Optional(const std::string& k, std::string* o) { Get(k, o, false); }
 void ConfigReader::Optional(const std::string& k, Eigen::Vector3d* o) { Get(k, o, false); }
 void ConfigReader::Optional(const std::string& k, std::vector<double>* o) { Get(k, o, false); }
+void ConfigReader::Optional(const std::string& k, std::vector<std::string>* o) { Get(k, o, false); }
 
 ConfigReader ConfigReader::Child(const std::string& key) {
   if (node_->IsMap()) state_->maps[path_].read.insert(key);

@@ -64,6 +64,24 @@ TEST(ConfigDocument, OptionalKeepsDefaultAndReadsSequences) {
   EXPECT_EQ(sum, 4.0);
 }
 
+TEST(ConfigDocument, AStringListTakesOneScalarOrAListOfScalarsAndRefusesAMap) {
+  auto doc = ConfigDocument::Parse("one: 1-3\nmany: [a, 2, c]\nbad: {x: 1}\n", "s.yaml");
+  ASSERT_TRUE(doc.ok());
+  ConfigReader r = doc->Root();
+  std::vector<std::string> one, many, bad = {"kept"};
+  r.Optional("one", &one);
+  r.Optional("many", &many);
+  EXPECT_EQ(one, std::vector<std::string>({"1-3"}));
+  EXPECT_EQ(many, std::vector<std::string>({"a", "2", "c"}));
+  EXPECT_TRUE(doc->Finish().ok());
+  r.Optional("bad", &bad);
+  EXPECT_EQ(bad, std::vector<std::string>({"kept"}));
+  const Status s = doc->Finish();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("s.yaml:3"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("bad"), std::string::npos) << s.message();
+}
+
 TEST(ConfigDocument, AQuotedStringThatDoesNotCloseOnItsLineIsNamedAtItsLine) {
   const std::pair<std::string, std::string> bad[] = {
       {"a: 1\nname: \"wall\nbounds: {min: [0, 0, 0]}\n", "q.yaml:2: unterminated quoted string"},

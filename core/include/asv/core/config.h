@@ -72,6 +72,9 @@ class ConfigReader {
   void Optional(const std::string& key, std::string* out);
   void Optional(const std::string& key, Eigen::Vector3d* out);
   void Optional(const std::string& key, std::vector<double>* out);
+  // A list of scalars as their text, or one scalar as a list of one
+  // (`seeds: 1-3` and `seeds: [1, 2, 5]` alike).
+  void Optional(const std::string& key, std::vector<std::string>* out);
   // A nested map; an absent key gives an empty reader (Has() is false for all keys).
   ConfigReader Child(const std::string& key);
   // Items of a sequence of maps; absent key gives none.
