@@ -7,7 +7,7 @@ CMAKE_FLAGS ?=
 
 FUZZ_SECONDS ?= 60
 
-.PHONY: deps configure build test test-fast demo bench clean sanitize sanitize-ci fuzz fuzz-replay
+.PHONY: deps configure build test test-fast demo bench clean sanitize sanitize-ci fuzz fuzz-replay test-slurm
 
 deps:
 	bash scripts/install-deps.sh
@@ -47,6 +47,14 @@ fuzz: deps
 # Every corpus file through every fuzz target once (CI).
 fuzz-replay: deps
 	bash scripts/fuzz.sh --replay
+
+# The Slurm path of `asv sweep` on a one-node cluster started on this host
+# (slurm-wlm + munge; needs root): a 3-task job array and its dependent merge
+# submitted with sbatch --wait, the summary checked against an unsharded sweep.
+# Not part of `make test` (it starts daemons).
+test-slurm: build
+	bash scripts/install-deps.sh slurm
+	bash scripts/slurm/test-slurm.sh $(BUILD_DIR)
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs exactly the Debian 12 packages ASV Inspect needs. Idempotent: packages
 # already present are skipped, and nothing is done when all are there.
+# Optional groups as arguments: `slurm` (slurm-wlm and munge, for
+# `make test-slurm`'s one-node cluster).
 set -euo pipefail
 
 PACKAGES=(
@@ -11,7 +13,14 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   clang-14 libfuzzer-14-dev
+  parallel
 )
+for group in "$@"; do
+  case "$group" in
+    slurm) PACKAGES+=(slurm-wlm munge) ;;
+    *) echo "install-deps: unknown group '$group' (known: slurm)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${PACKAGES[@]}"; do

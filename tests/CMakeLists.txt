@@ -36,3 +36,11 @@ endforeach()
 ")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_inc})
 endif()
+
+# GNU parallel as a campaign's engine (scripts/sweep/test-parallel.sh): 3 shards
+# merged equal the unsharded sweep; a killed shard's rerun redoes only its
+# unfinished runs. Skipped (77) where GNU parallel is not installed.
+add_test(NAME SweepParallel
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/sweep/test-parallel.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(SweepParallel PROPERTIES SKIP_RETURN_CODE 77 LABELS "integration;slow"
+  TIMEOUT ${ASV_TIMEOUT_SLOW} ENVIRONMENT "LP_NUM_THREADS=1")

@@ -23,6 +23,7 @@
 #include "asv/executive/user_module.h"
 #include "asv/mapping/voxel_grid.h"
 #include "asv/sim/world.h"
+#include "closed_loop_console.h"
 #include "closed_loop_perception.h"
 #include "closed_loop_report.h"
 
@@ -218,9 +219,13 @@ class ClosedLoop {
   bool achieved_ = false;
   bool interrupted_ = false;  // SIGINT / SIGTERM: stopped at a tick (asv/core/interrupt.h)
   StageSeconds stage_;
+  EventStream events_;          // events.jsonl as events occur
+  RunConsole console_;          // --interactive
+  bool console_ended_ = false;  // quit typed or the input ended
 };
 
 Status ClosedLoop::Init() {
+  ASV_RETURN_IF_ERROR(events_.Open(staged_.path() / "events.jsonl"));
   target_problem_ = TargetProblem(sc_);
   if (!target_problem_.empty()) log_.Emit(0, "target_check").Add("problem", target_problem_);
 
@@ -331,6 +336,8 @@ void ClosedLoop::PopupStage(SimTimeNs t) {
 
 // User module, then one task-planner cycle and the plan supervisor's tick.
 void ClosedLoop::ExecutiveStage(SimTimeNs t) {
+  const size_t n_before_user = log_.events().size();
+  if (o_.interactive) console_ended_ = console_.Deliver(us_.get());
   executive::UserEffects fx = us_->Poll(t, tp_.get());
   if (tp_->teleop() != (est_vehicle_->State().mode == ControlMode::kTeleop)) ps_->SetTeleop(t, tp_->teleop());
   if (fx.teleop_velocity) ps_->SetTeleopVelocity(*fx.teleop_velocity);
@@ -364,6 +371,7 @@ void ClosedLoop::ExecutiveStage(SimTimeNs t) {
                       ok ? "" : r->message));
   }
   PrintEvents(n_events);
+  if (o_.interactive) console_.Answer(log_, n_before_user, *tp_, b);
 }
 
 void ClosedLoop::PrintEvents(std::size_t from) {
@@ -411,19 +419,17 @@ void ClosedLoop::WorldStage(SimTimeNs t) {
 }
 
 bool ClosedLoop::MissionOver() {
-  if (!(tp_->Idle() && !ps_->busy() && us_->ScriptDone() && !o_.interactive)) return false;
-  achieved_ = !tp_->outcomes().empty() && tp_->outcomes().back().kind == executive::GoalOutcomeKind::kAchieved;
-  if (!achieved_) stop_reason_ = tp_->outcomes().empty() ? "no goal" : tp_->outcomes().back().reason;
+  const bool console_end = o_.interactive && console_ended_;
+  if (!console_end && !(tp_->Idle() && !ps_->busy() && us_->ScriptDone() && !o_.interactive)) return false;
+  achieved_ = tp_->Idle() && !tp_->outcomes().empty() &&
+              tp_->outcomes().back().kind == executive::GoalOutcomeKind::kAchieved;
+  if (!achieved_ && console_end) stop_reason_ = "ended from the console (" + console_.end_reason() + ")";
+  if (!achieved_ && !console_end) stop_reason_ = tp_->outcomes().empty() ? "no goal" : tp_->outcomes().back().reason;
   return true;
 }
 
 Result<ClosedLoopResult> ClosedLoop::Run() {
-  if (o_.interactive) {
-    std::thread([us = us_.get()] {
-      std::string line;
-      while (std::getline(std::cin, line)) us->Push(line);
-    }).detach();
-  }
+  if (o_.interactive) console_.Start();
   const double max_t = TimeLimitS(o_);
   const SimTimeNs t_end = SecondsToNs(max_t);
   Print(fmt::format("asv run: {} seed {} perception {} pose {}", sc_.name, o_.seed, PerceptionModeName(o_.perception),
@@ -440,6 +446,7 @@ Result<ClosedLoopResult> ClosedLoop::Run() {
     const auto x0 = Clock::now();
     ExecutiveStage(t);
     WorldStage(t);
+    events_.Append(log_);
     if (MissionOver()) break;
     if ((interrupted_ = InterruptRequested())) break;
     const auto x1 = Clock::now();

@@ -85,21 +85,23 @@ nlohmann::json ReportJson(const RunRecord& r, const datasets::Trajectory& gt, co
   return j;
 }
 
+std::string EventJsonLine(const executive::Event& e) {
+  nlohmann::json j;
+  j["t"] = NsToSeconds(e.t);
+  j["type"] = e.type;
+  for (const auto& [k, v] : e.fields) {
+    std::visit([&](const auto& x) {
+      using T = std::decay_t<decltype(x)>;
+      if constexpr (std::is_same_v<T, double>) j[k] = Num(x);
+      else j[k] = x;
+    }, v);
+  }
+  return JsonText(j);
+}
+
 std::string EventsJsonl(const executive::EventLog& log) {
   std::string out;
-  for (const auto& e : log.events()) {
-    nlohmann::json j;
-    j["t"] = NsToSeconds(e.t);
-    j["type"] = e.type;
-    for (const auto& [k, v] : e.fields) {
-      std::visit([&](const auto& x) {
-        using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, double>) j[k] = Num(x);
-        else j[k] = x;
-      }, v);
-    }
-    out += JsonText(j) + "\n";
-  }
+  for (const auto& e : log.events()) out += EventJsonLine(e) + "\n";
   return out;
 }
 

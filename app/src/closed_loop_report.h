@@ -68,6 +68,8 @@ struct RunRecord {
 nlohmann::json ReportJson(const RunRecord& rec, const datasets::Trajectory& gt, const datasets::Trajectory& est);
 // One JSON object per line: {"t": seconds, "type": ..., fields...}.
 std::string EventsJsonl(const executive::EventLog& log);
+// One event's line of events.jsonl, without the newline.
+std::string EventJsonLine(const executive::Event& e);
 
 // Writes every output file into `dir`.
 Status WriteRunOutputs(const std::filesystem::path& dir, const Scenario& sc, const RunRecord& rec,
