@@ -28,6 +28,7 @@ perception: oracle
 pose: mocap
 YAML
 fail() { echo "test-parallel: FAIL: $*" >&2; exit 1; }
+trap 'echo "test-parallel: FAIL: line $LINENO: $BASH_COMMAND" >&2' ERR
 
 start=$(date +%s)
 "$ASV" sweep "$WORK/campaign.yaml" --out "$WORK/whole" --jobs 2 2> "$WORK/whole.log" || fail "unsharded sweep (see $WORK/whole.log)"
@@ -50,8 +51,8 @@ K="$WORK/killed"
 setsid "$ASV" sweep "$WORK/campaign.yaml" --out "$K" --shard 1/3 2> "$WORK/killed1.log" &
 pid=$!
 for _ in $(seq 1 600); do
-  done_runs=$(find "$K" -mindepth 2 -maxdepth 2 -name report.json 2>/dev/null | wc -l)
-  staging=$(find "$K" -mindepth 1 -maxdepth 1 -name '.*.tmp-*' 2>/dev/null | wc -l)
+  done_runs=$( (find "$K" -mindepth 2 -maxdepth 2 -name report.json 2>/dev/null || true) | wc -l)
+  staging=$( (find "$K" -mindepth 1 -maxdepth 1 -name '.*.tmp-*' 2>/dev/null || true) | wc -l)
   [ "$done_runs" -ge 1 ] && [ "$staging" -ge 1 ] && break
   sleep 0.05
 done
