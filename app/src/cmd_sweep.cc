@@ -2,9 +2,11 @@
 // campaign of closed-loop runs (sweep_campaign.h), this process's shard of it
 // (sweep_shard.h) run as `asv run` children (sweep_runner.h).
 // `asv sweep merge DIR... --out SUMMARY [--force]`: SUMMARY/summary.json and
-// summary.md over the runs of the sweep folders (sweep_merge.h).
+// summary.md over the runs of the sweep folders (sweep_merge.h) and
+// summary.html (sweep_html.h).
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,7 @@
 #include "command.h"
 #include "json_text.h"
 #include "sweep_campaign.h"
+#include "sweep_html.h"
 #include "sweep_merge.h"
 #include "sweep_runner.h"
 #include "sweep_shard.h"
@@ -22,6 +25,27 @@
 namespace asv::app {
 
 namespace {
+
+// Each run's folder relative to the summary folder (for summary.html's links).
+std::map<std::string, std::string> RunLinks(const nlohmann::json& summary, const std::vector<std::filesystem::path>& dirs,
+                                            const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  std::map<std::string, std::string> links;
+  std::error_code ec;
+  const fs::path base = fs::absolute(out, ec).lexically_normal();
+  for (const auto& g : summary["groups"]) {
+    for (const auto& id : g["run_ids"]) {
+      for (const fs::path& d : dirs) {
+        const fs::path run = fs::absolute(d / id.get<std::string>(), ec).lexically_normal();
+        if (fs::exists(run / "report.json", ec)) {
+          links[id.get<std::string>()] = run.lexically_relative(base).generic_string();
+          break;
+        }
+      }
+    }
+  }
+  return links;
+}
 
 int RunMerge(const std::vector<std::string>& dirs, const std::string& out, bool force) {
   std::vector<std::filesystem::path> paths(dirs.begin(), dirs.end());
@@ -31,6 +55,7 @@ int RunMerge(const std::vector<std::string>& dirs, const std::string& out, bool 
   if (!staged.ok()) return ReportStatus("sweep merge", staged.status());
   Status s = WriteFileAtomic(staged->path() / "summary.json", JsonText(*summary, 1) + "\n");
   if (s.ok()) s = WriteFileAtomic(staged->path() / "summary.md", SummaryMarkdown(*summary));
+  if (s.ok()) s = WriteFileAtomic(staged->path() / "summary.html", SummaryHtml(*summary, RunLinks(*summary, paths, out)));
   if (s.ok()) s = staged->Commit();
   if (!s.ok()) return ReportStatus("sweep merge", s);
   std::fprintf(stderr, "asv sweep merge: %d runs (%d complete, %zu not successful) in %zu groups -> %s\n",
@@ -59,7 +84,7 @@ void AddSweepCommand(CLI::App& root, CommandTable& table) {
   sub->add_option("--shards", args->shards, "shard count when the index comes from JOB_COMPLETION_INDEX")
       ->check(CLI::Range(1, kMaxShards));
   sub->add_option("--jobs", args->jobs, "runs at a time (processes)")->check(CLI::Range(1, 256));
-  CLI::App* merge = sub->add_subcommand("merge", "Summary of sweep folders: summary.json, summary.md");
+  CLI::App* merge = sub->add_subcommand("merge", "Summary of sweep folders: summary.json, summary.md, summary.html");
   merge->add_option("dirs", args->merge_dirs, "sweep folders")->required();
   merge->add_option("--out", args->merge_out, "summary folder")->required();
   merge->add_flag("--force", args->merge_force, "replace an existing summary folder");

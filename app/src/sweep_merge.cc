@@ -25,6 +25,15 @@ const std::vector<std::string>& WallClockMetrics() {
   return kNames;
 }
 
+}  // namespace
+
+const std::vector<std::string>& DistributionMetrics() {
+  static const std::vector<std::string> kNames = {"te_s", "lp_m", "nr", "ate_rmse_m"};
+  return kNames;
+}
+
+namespace {
+
 struct FoundRun {
   std::string id;
   fs::path dir;
@@ -129,12 +138,17 @@ json GroupJson(const GroupKey& key, const std::vector<const FoundRun*>& runs) {
   }
   json metrics = json::object();
   for (const auto& [k, v] : values) metrics[k] = Stats(v);
+  json dist = json::object();
+  for (const std::string& k : DistributionMetrics()) {
+    if (values.count(k)) dist[k] = values[k];
+  }
   g["runs"] = runs.size();
   g["successes"] = successes;
   g["collision_runs"] = collision_runs;
   g["collisions"] = collisions;
   g["run_ids"] = ids;
   g["metrics"] = metrics;
+  g["values"] = dist;
   return g;
 }
 

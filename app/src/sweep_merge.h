@@ -13,7 +13,9 @@
 //                  collisions (their sum), run_ids, and `metrics`: for every
 //                  top-level number of report.json but `seed`, {n, mean, std,
 //                  min, max} over the complete runs where it is a number (std:
-//                  the sample standard deviation, 0 for one run)
+//                  the sample standard deviation, 0 for one run), and
+//                  `values`: the per-run numbers (run-id order) of the
+//                  DistributionMetrics present (the box plots of summary.html)
 //   failing_runs   every run that did not succeed: id, scenario, mode, status
 //                  (report.json's, "interrupted", or "no report")
 // The runs are taken in run-id order whatever folder they are in, so the sums
@@ -29,6 +31,9 @@
 #include "asv/core/status.h"
 
 namespace asv::app {
+
+// te_s, lp_m, nr, ate_rmse_m.
+const std::vector<std::string>& DistributionMetrics();
 
 // InvalidInput naming the folder when one is not a folder, when one run id is
 // in two folders, or when the folders hold no run report at all.

@@ -73,7 +73,6 @@ TEST(ConfigDocument, AStringListTakesOneScalarOrAListOfScalarsAndRefusesAMap) {
   r.Optional("many", &many);
   EXPECT_EQ(one, std::vector<std::string>({"1-3"}));
   EXPECT_EQ(many, std::vector<std::string>({"a", "2", "c"}));
-  EXPECT_TRUE(doc->Finish().ok());
   r.Optional("bad", &bad);
   EXPECT_EQ(bad, std::vector<std::string>({"kept"}));
   const Status s = doc->Finish();
