@@ -2,7 +2,8 @@
 # Installs exactly the Debian 12 packages ASV Inspect needs. Idempotent: packages
 # already present are skipped, and nothing is done when all are there.
 # Optional groups as arguments: `slurm` (slurm-wlm and munge, for
-# `make test-slurm`'s one-node cluster).
+# `make test-slurm`'s one-node cluster), `browser` (chromium, for the
+# headless-browser test of summary.html, ctest SweepBrowser).
 set -euo pipefail
 
 PACKAGES=(
@@ -18,7 +19,8 @@ PACKAGES=(
 for group in "$@"; do
   case "$group" in
     slurm) PACKAGES+=(slurm-wlm munge) ;;
-    *) echo "install-deps: unknown group '$group' (known: slurm)" >&2; exit 2 ;;
+    browser) PACKAGES+=(chromium) ;;
+    *) echo "install-deps: unknown group '$group' (known: slurm, browser)" >&2; exit 2 ;;
   esac
 done
 

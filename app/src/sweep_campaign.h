@@ -54,8 +54,9 @@ struct CampaignRun {
 
 // A vision run costs this many oracle runs of the same simulated length: the
 // vision loop renders and matches a stereo pair per camera frame (the oracle
-// does neither).
-inline constexpr double kVisionCostFactor = 10.0;
+// does neither); about the ratio of the two loops' realtime factors
+// (bench/RESULTS.md, "Campaigns"). Only the balance of shards depends on it.
+inline constexpr double kVisionCostFactor = 70.0;
 // Upper bounds that keep a campaign file from naming an unbounded amount of work.
 inline constexpr std::size_t kMaxCampaignRuns = 100000;
 inline constexpr std::uint64_t kMaxSeedRangeLength = 100000;
