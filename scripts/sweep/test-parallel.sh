@@ -51,14 +51,15 @@ K="$WORK/killed"
 setsid "$ASV" sweep "$WORK/campaign.yaml" --out "$K" --shard 1/3 2> "$WORK/killed1.log" &
 pid=$!
 for _ in $(seq 1 600); do
-  done_runs=$( (find "$K" -mindepth 2 -maxdepth 2 -name report.json 2>/dev/null || true) | wc -l)
+  # Complete runs only: a staging folder (.<id>.tmp-<pid>) holds a report.json before its rename.
+  done_runs=$( (cd "$K" 2>/dev/null && ls -d -- */report.json 2>/dev/null || true) | wc -l)
   staging=$( (find "$K" -mindepth 1 -maxdepth 1 -name '.*.tmp-*' 2>/dev/null || true) | wc -l)
   [ "$done_runs" -ge 1 ] && [ "$staging" -ge 1 ] && break
   sleep 0.05
 done
 kill -KILL -- "-$pid" 2>/dev/null || true
 wait "$pid" 2>/dev/null || true
-before=$(cd "$K" && find . -mindepth 2 -maxdepth 2 -name report.json | sort)
+before=$(cd "$K" && ls -d -- */report.json | sort)
 n_before=$(echo "$before" | grep -c report.json || true)
 n_shard=$(sed -n 's/.*shard 1\/3 ([^)]*): \([0-9]*\) of the campaign.*/\1/p' "$WORK/killed1.log" | head -1)
 [ "$n_before" -ge 1 ] && [ "$n_before" -lt "$n_shard" ] || fail "the kill did not land midway ($n_before of $n_shard runs done)"
