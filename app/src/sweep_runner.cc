@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -81,9 +82,14 @@ pid_t Spawn(const std::string& program, const std::vector<std::string>& args, co
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   const std::string log_path = log.string();
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid != 0) return pid;  // parent (or -1)
-  // Child: only async-signal-safe calls until exec.
+  // Child: only async-signal-safe calls until exec. SIGTERM when the sweep
+  // dies (killed, SIGPIPE): the run reports "interrupted" instead of going on
+  // as an orphan that a rerun would race.
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) _exit(125);
   const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   const int in = open("/dev/null", O_RDONLY | O_CLOEXEC);
   if (fd < 0 || in < 0) _exit(126);

@@ -12,7 +12,8 @@
 // DIR/campaign.json lists the campaign's runs (every shard writes the same
 // file); a DIR whose campaign.json lists other runs is refused.
 // On SIGINT / SIGTERM (asv/core/interrupt.h, polled) the children get SIGTERM,
-// write their reports as "interrupted" and the sweep returns after they end.
+// write their reports as "interrupted" and the sweep returns after they end;
+// if the sweep process dies, its children get SIGTERM too (PR_SET_PDEATHSIG).
 #pragma once
 
 #include <cstdio>
