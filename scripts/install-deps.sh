@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs exactly the Debian 12 packages ASV Inspect needs. Idempotent: packages
 # already present are skipped, and nothing is done when all are there.
-# Optional groups as arguments: `slurm` (slurm-wlm and munge, for
-# `make test-slurm`'s one-node cluster), `browser` (chromium, for the
-# headless-browser test of summary.html, ctest SweepBrowser).
+# chromium is for the headless-browser test of summary.html (ctest
+# SweepBrowser, which skips with a message where it is missing).
+# Optional group as argument: `slurm` (slurm-wlm and munge, for
+# `make test-slurm`'s one-node cluster).
 set -euo pipefail
 
 PACKAGES=(
@@ -14,13 +15,13 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   clang-14 libfuzzer-14-dev
-  parallel
+  parallel chromium
 )
 for group in "$@"; do
   case "$group" in
     slurm) PACKAGES+=(slurm-wlm munge) ;;
-    browser) PACKAGES+=(chromium) ;;
-    *) echo "install-deps: unknown group '$group' (known: slurm, browser)" >&2; exit 2 ;;
+    browser) ;;  # chromium is in the default list now; the group name is still accepted
+    *) echo "install-deps: unknown group '$group' (known: slurm)" >&2; exit 2 ;;
   esac
 done
 
