@@ -1,7 +1,8 @@
 // Google Benchmark program for the path planner: the time to a first
 // solution of Refine_RRT (our RRT-Connect, shortcut once) on indoor-test1 and on
 // the plant (plant-HH when it is in the catalogue, else plant-HL), and one
-// Refine_RRT call with a 20 ms budget. The acceptance figures themselves
+// Refine_RRT call with a 20 ms budget (3 lattice passes), and on indoor-test1
+// the first path plus 3 lattice passes without a time budget. The acceptance figures themselves
 // (medians, p99 over seeds, ratios to the reference optimum, the OMPL table) come
 // from `asv bench plan`, which shares bench/src/plan_bench.cc.
 #include <benchmark/benchmark.h>
@@ -50,7 +51,8 @@ Problem* Get(const std::string& name) {
   return name == "indoor" ? indoor.get() : plant.get();
 }
 
-void Run(benchmark::State& state, const std::string& name, double budget_s, int max_solves) {
+void Run(benchmark::State& state, const std::string& name, double budget_s, int max_solves,
+         int lattice_passes) {
   Problem* p = Get(name);
   if (p == nullptr) {
     state.SkipWithError("scenario not available");
@@ -63,6 +65,7 @@ void Run(benchmark::State& state, const std::string& name, double budget_s, int 
     planning::RefineOptions ro;
     ro.seed = seed++;
     ro.max_solves = max_solves;
+    ro.lattice_passes = lattice_passes;
     auto r = planning::RefineRrt(*solver, *p->checker, *p->cost, p->scenario.mission.start,
                                  p->scenario.mission.target,
                                  planning::StopCondition::Timeout(budget_s), ro);
@@ -72,12 +75,16 @@ void Run(benchmark::State& state, const std::string& name, double budget_s, int 
   state.counters["length_m"] = benchmark::Counter(length, benchmark::Counter::kAvgIterations);
 }
 
-void BM_FirstSolutionIndoor(benchmark::State& s) { Run(s, "indoor", 1.0, 1); }
-void BM_FirstSolutionPlant(benchmark::State& s) { Run(s, "plant", 1.0, 1); }
-void BM_Refine20msPlant(benchmark::State& s) { Run(s, "plant", 0.020, 0); }
+void BM_FirstSolutionIndoor(benchmark::State& s) { Run(s, "indoor", 1.0, 1, 0); }
+void BM_FirstSolutionPlant(benchmark::State& s) { Run(s, "plant", 1.0, 1, 0); }
+void BM_Refine20msPlant(benchmark::State& s) { Run(s, "plant", 0.020, 0, 3); }
+// One call with max_solves 1 and 3 lattice passes: the first path and the
+// lattice's, no time budget (what an iteration-bounded caller pays for them).
+void BM_LatticePassesIndoor(benchmark::State& s) { Run(s, "indoor", 1e9, 1, 3); }
 
 BENCHMARK(BM_FirstSolutionIndoor)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FirstSolutionPlant)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Refine20msPlant)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LatticePassesIndoor)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

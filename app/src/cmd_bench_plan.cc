@@ -1,7 +1,8 @@
-// `asv bench plan --scenario NAME [--seeds N] [--budget S] [--json]` and
-// `asv bench plan --movingai FILE.3dscen [--count N] [--time S] [--json]`: the
+// `asv bench plan --scenario NAME [--seeds N] [--budget S] [--lattice-passes K] [--json]` and
+// `asv bench plan --movingai FILE.3dscen [--first I] [--count N] [--time S] [--json]`: the
 // planner's acceptance figures. For a scenario: first-solution time
-// (median, p99) of Refine_RRT with our RRT-Connect, its path length after the
+// (median, p99) of Refine_RRT with our RRT-Connect (with K lattice passes,
+// RefineOptions::lattice_passes; 3 unless given), its path length after the
 // budget against a reference optimum computed on the same inflated map (Lazy
 // Theta* + shortcutting), and OMPL's RRTConnect, RRT*, Informed RRT* and BIT* on the
 // same validity checker at 5, 20 and 100 ms. For Moving AI: per query validity
@@ -25,6 +26,8 @@ struct BenchPlanArgs {
   std::string scenario;
   std::string movingai;
   int count = 200;
+  int first = 0;
+  int lattice_passes = 3;
   double time_s = 0.100;
   int seeds = 50;
   double budget_s = 0.020;
@@ -43,6 +46,7 @@ int RunScenario(const BenchPlanArgs& a) {
   o.budget_s = a.budget_s;
   o.compare_seeds = a.compare_seeds;
   o.lattice_m = a.lattice_m;
+  o.lattice_passes = a.lattice_passes;
   if (a.no_compare) o.compare_budgets_s.clear();
   auto r = bench::RunScenarioBench(*sc, o);
   if (!r.ok()) return ReportStatus("bench plan", r.status());
@@ -57,6 +61,7 @@ int RunScenario(const BenchPlanArgs& a) {
   j["runs"] = r->runs;
   j["exact"] = r->exact;
   j["budget_ms"] = 1e3 * a.budget_s;
+  j["lattice_passes"] = a.lattice_passes;
   j["first_solution_ms_median"] = r->first_solution_ms_median;
   j["first_solution_ms_p99"] = r->first_solution_ms_p99;
   j["first_solution_ms_max"] = r->first_solution_ms_max;
@@ -74,8 +79,8 @@ int RunScenario(const BenchPlanArgs& a) {
     std::printf("%s\n", JsonText(j, 2).c_str());
     return 0;
   }
-  std::printf("%s: reference %.3f m (%.2f s); %d/%d exact\n", r->scenario.c_str(),
-              r->reference_length, r->reference_time_s, r->exact, r->runs);
+  std::printf("%s: reference %.3f m (%.2f s); %d/%d exact; lattice passes %d\n", r->scenario.c_str(),
+              r->reference_length, r->reference_time_s, r->exact, r->runs, a.lattice_passes);
   std::printf("first solution ms: median %.3f p99 %.3f max %.3f; length/reference after %.0f ms: "
               "median %.4f max %.4f\n",
               r->first_solution_ms_median, r->first_solution_ms_p99, r->first_solution_ms_max,
@@ -93,11 +98,15 @@ int RunMovingAi(const BenchPlanArgs& a) {
   o.count = a.count;
   o.time_s = a.time_s;
   o.seed = a.seed;
+  o.first = a.first;
+  o.lattice_passes = a.lattice_passes;
   auto r = bench::RunMovingAiBench(a.movingai, o);
   if (!r.ok()) return ReportStatus("bench plan", r.status());
   nlohmann::json j;
   j["map"] = r->map;
   j["time_s"] = a.time_s;
+  j["first"] = a.first;
+  j["lattice_passes"] = a.lattice_passes;
   j["count"] = static_cast<int>(r->queries.size());
   j["valid"] = r->valid;
   j["exact"] = r->exact;
@@ -130,7 +139,12 @@ void AddBenchPlanCommand(CLI::App& root, CommandTable& table) {
   auto* o_sc = sub->add_option("--scenario", a->scenario, "scenario name or YAML path");
   auto* o_ma = sub->add_option("--movingai", a->movingai, "Moving AI .3dscen file");
   o_sc->excludes(o_ma);
-  sub->add_option("--count", a->count, "Moving AI: first N queries")->capture_default_str();
+  sub->add_option("--count", a->count, "Moving AI: N queries (the whole file: --count 100000)")
+      ->capture_default_str();
+  sub->add_option("--first", a->first, "Moving AI: index of the first query (0-based)")->capture_default_str();
+  sub->add_option("--lattice-passes", a->lattice_passes,
+                  "Refine_RRT lattice passes (0: RRT restarts only, the planner's default)")
+      ->capture_default_str();
   sub->add_option("--time", a->time_s, "Moving AI: budget per query, s")->capture_default_str();
   sub->add_option("--seeds", a->seeds, "scenario: seeds")->capture_default_str();
   sub->add_option("--budget", a->budget_s, "scenario: refine budget, s")->capture_default_str();

@@ -26,10 +26,12 @@ namespace {
 // One Refine_RRT run with our RRT-Connect and the length-only cost.
 planning::RefineResult RunOurs(const planning::ValidityChecker& checker,
                                const planning::CostModel& cost, const Eigen::Vector3d& start,
-                               const Eigen::Vector3d& goal, double budget_s, std::uint64_t seed) {
+                               const Eigen::Vector3d& goal, double budget_s, std::uint64_t seed,
+                               int lattice_passes) {
   auto solver = planning::MakeRrtConnectSolver(&checker);
   planning::RefineOptions ro;
   ro.seed = seed;
+  ro.lattice_passes = lattice_passes;
   return planning::RefineRrt(*solver, checker, cost, Waypoint{start, 0.0}, Waypoint{goal, 0.0},
                              planning::StopCondition::Timeout(budget_s), ro);
 }
@@ -40,6 +42,7 @@ Status ScenarioBenchOptions::Validate() const {
   auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   if (!start.allFinite() || !goal.allFinite()) return Status::InvalidInput("start and goal must be finite");
   if (seeds < 1 || compare_seeds < 1) return Status::InvalidInput("seeds and compare_seeds must be >= 1");
+  if (lattice_passes < 0) return Status::InvalidInput("lattice_passes must be >= 0");
   if (!positive(budget_s)) return Status::InvalidInput("budget_s must be positive and finite");
   if (!positive(resolution_m)) return Status::InvalidInput("resolution_m must be positive and finite");
   if (!std::isfinite(lattice_m)) return Status::InvalidInput("lattice_m must be finite");
@@ -51,6 +54,8 @@ Status ScenarioBenchOptions::Validate() const {
 
 Status MovingAiBenchOptions::Validate() const {
   if (count < 1) return Status::InvalidInput("count must be >= 1");
+  if (first < 0) return Status::InvalidInput("first must be >= 0");
+  if (lattice_passes < 0) return Status::InvalidInput("lattice_passes must be >= 0");
   if (!(time_s > 0.0) || !std::isfinite(time_s)) return Status::InvalidInput("time_s must be positive and finite");
   return Status::Ok();
 }
@@ -90,7 +95,7 @@ Result<ScenarioBenchResult> RunScenarioBench(const Scenario& scenario,
   std::vector<double> ratios;
   for (int s = 1; s <= options.seeds; ++s) {
     const planning::RefineResult r = RunOurs(checker, cost, out.start, out.goal, options.budget_s,
-                                             static_cast<std::uint64_t>(s));
+                                             static_cast<std::uint64_t>(s), options.lattice_passes);
     ++out.runs;
     if (r.summary.status != planning::SolveStatus::kExact) continue;
     ++out.exact;
@@ -120,7 +125,7 @@ Result<ScenarioBenchResult> RunScenarioBench(const Scenario& scenario,
         ++row.runs;
         if (t == planning::PlannerType::kRrtConnect) {
           const auto r = RunOurs(checker, cost, out.start, out.goal, budget,
-                                 static_cast<std::uint64_t>(1000 + s));
+                                 static_cast<std::uint64_t>(1000 + s), options.lattice_passes);
           if (r.summary.status != planning::SolveStatus::kExact) continue;
           lengths.push_back(r.summary.cost.length);
           firsts.push_back(1e3 * r.summary.time_to_first_solution_s);
@@ -167,14 +172,20 @@ Result<MovingAiBenchResult> RunMovingAiBench(const std::filesystem::path& scen_f
   planning::CostModel cost(nullptr, co);
   auto solver = planning::MakeRrtConnectSolver(&checker);
   std::vector<double> ratios, firsts;
-  const int n = std::min<int>(options.count, static_cast<int>(scen->queries.size()));
-  for (int i = 0; i < n; ++i) {
+  const int total = static_cast<int>(scen->queries.size());
+  if (options.first >= total) {
+    return Status::InvalidInput(fmt::format("{}: first query {} is beyond its {} queries",
+                                            scen_file.string(), options.first, total));
+  }
+  const int end = options.first + std::min(options.count, total - options.first);
+  for (int i = options.first; i < end; ++i) {
     const planning::MovingAiQuery& q = scen->queries[static_cast<std::size_t>(i)];
     // Voxel coordinates name cubes; the path runs between their centres.
     const Eigen::Vector3d start = q.start.cast<double>() + Eigen::Vector3d::Constant(0.5);
     const Eigen::Vector3d goal = q.goal.cast<double>() + Eigen::Vector3d::Constant(0.5);
     planning::RefineOptions ro;
     ro.seed = DeriveSeed(options.seed, fmt::format("movingai-{}", i));
+    ro.lattice_passes = options.lattice_passes;
     const planning::RefineResult r =
         planning::RefineRrt(*solver, checker, cost, Waypoint{start, 0.0}, Waypoint{goal, 0.0},
                             planning::StopCondition::Timeout(options.time_s), ro);

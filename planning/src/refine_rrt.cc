@@ -7,11 +7,22 @@
 
 #include <fmt/format.h>
 
+#include "asv/planning/lattice_search.h"
+
 namespace asv::planning {
 
 Status RefineOptions::Validate() const {
   if (shortcut_attempts < 0 || best_path_shortcut_attempts < 0) {
     return Status::InvalidInput("shortcut attempts must be >= 0");
+  }
+  if (lattice_passes < 0 || !(lattice_divisions > 0.0) || !std::isfinite(lattice_divisions)) {
+    return Status::InvalidInput("lattice passes must be >= 0 and lattice divisions positive");
+  }
+  if (!(lattice_min_excess >= 0.0) || !std::isfinite(lattice_min_excess)) {
+    return Status::InvalidInput("lattice min excess must be finite and >= 0");
+  }
+  if (!(lattice_heuristic_weight >= 1.0) || !std::isfinite(lattice_heuristic_weight)) {
+    return Status::InvalidInput("lattice heuristic weight must be finite and >= 1");
   }
   return Status::Ok();
 }
@@ -137,6 +148,84 @@ Points ShortcutPath(const Points& points, const ValidityChecker& checker, const 
   return GreedyShortcut(pts, checker, cost, stop);
 }
 
+namespace {
+
+// The best exact path of a Refine_RRT call and how a candidate gets in: it is
+// shortcut first and kept when its cost of equation (1) is lower.
+struct Incumbent {
+  Points points;
+  double cost = std::numeric_limits<double>::infinity();
+  int improvements = 0;
+
+  bool empty() const { return points.empty(); }
+  void Offer(const Points& raw, int attempts, const ValidityChecker& checker, const CostModel& model,
+             RandomStream& rng, const StopCondition& stop) {
+    Points pts = ShortcutPath(raw, checker, model, attempts, rng, stop);
+    // The lattice's paths are not built under the yaw-change limit.
+    if (!YawLimitOk(checker, pts)) return;
+    const double c = model.Evaluate(pts).total;
+    if (c < cost) {
+      points = std::move(pts);
+      cost = c;
+      ++improvements;
+    }
+  }
+};
+
+double Length(const Points& pts) {
+  double l = 0.0;
+  for (std::size_t i = 1; i < pts.size(); ++i) l += (pts[i] - pts[i - 1]).norm();
+  return l;
+}
+
+// The lattice passes of one call (RefineOptions::lattice_passes).
+class LatticePhase {
+ public:
+  explicit LatticePhase(const RefineOptions& o) : o_(o) {}
+  int searches() const { return searches_; }
+  int paths() const { return paths_; }
+  // Whether the next iteration is a pass. Another class can save at most
+  // best - lower_bound: below the excess the passes are not worth their time.
+  bool Due(const Incumbent& best, double lower_bound) const {
+    return !best.empty() && passes_ < o_.lattice_passes &&
+           best.cost > lower_bound * (1.0 + o_.lattice_min_excess);
+  }
+  // One pass: a path found by graph search over the whole free space, whatever
+  // the class of the paths so far, offered to `best`. It may use half the time
+  // left; a pass that runs out ends the phase (a finer one costs more).
+  void Run(Incumbent& best, const ValidityChecker& checker, const CostModel& cost,
+           const Eigen::Vector3d& start, const Eigen::Vector3d& goal, RandomStream& rng,
+           const StopCondition& stop) {
+    if (passes_ == 0) length_ = Length(best.points);
+    const double h = std::max(length_ / (o_.lattice_divisions * std::ldexp(1.0, 2 * passes_++)),
+                              checker.Resolution());
+    if (h == last_spacing_) return;  // clamped at the resolution: already searched
+    last_spacing_ = h;
+    ++searches_;
+    LatticeSearchOptions lo;
+    lo.spacing_m = h;
+    lo.max_expansions = o_.lattice_max_expansions;
+    lo.heuristic_weight = o_.lattice_heuristic_weight;
+    StopCondition pass_stop = stop;
+    pass_stop.WithTimeout(0.5 * stop.RemainingSeconds());
+    const LatticeSearchResult ls = LazyThetaStar(checker, start, goal, lo, pass_stop);
+    if (ls.status == LatticeSearchStatus::kFound) {
+      ++paths_;
+      best.Offer(ls.points, o_.shortcut_attempts, checker, cost, rng, stop);
+    } else if (ls.status == LatticeSearchStatus::kStopped) {
+      passes_ = o_.lattice_passes;
+    }
+  }
+
+ private:
+  const RefineOptions& o_;
+  int passes_ = 0, searches_ = 0, paths_ = 0;
+  double last_spacing_ = 0.0;
+  double length_ = 0.0;  // of the best path when the phase began
+};
+
+}  // namespace
+
 RefineResult RefineRrt(RrtSolver& solver, const ValidityChecker& checker, const CostModel& cost,
                        const Waypoint& start, const Waypoint& goal, const StopCondition& stop,
                        const RefineOptions& options) {
@@ -147,67 +236,63 @@ RefineResult RefineRrt(RrtSolver& solver, const ValidityChecker& checker, const 
   RefineSummary& sum = out.summary;
   RandomStream rng(options.seed);
 
-  Points best;
-  double best_cost = std::numeric_limits<double>::infinity();
+  Incumbent best;
   Points partial;
   double partial_distance = std::numeric_limits<double>::infinity();
   std::string partial_message;
   // No path can cost less than this: reaching it ends the refinement early.
   const double lower_bound = cost.LowerBound(start.p, goal.p);
   bool at_lower_bound = false;
+  LatticePhase lattice(options);
   // Algorithm 1: while time < timeout and not preempted and pathCost >= threshold.
   while (true) {
-    sum.termination = stop.Check(best_cost);
+    sum.termination = stop.Check(best.cost);
     if (sum.termination != StopReason::kNone) break;
-    if (best_cost <= lower_bound * (1.0 + 1e-12)) {
+    if (best.cost <= lower_bound * (1.0 + 1e-12)) {
       at_lower_bound = true;
       break;
     }
-    if (options.max_solves > 0 && sum.solves >= options.max_solves) break;
     if (!best.empty() && solver.Anytime()) break;  // it already had the whole budget
-    SolveResult r = solver.Solve(start.p, goal.p, stop, rng.engine()());
-    ++sum.solves;
-    if (r.status == SolveStatus::kInvalidStart || r.status == SolveStatus::kInvalidGoal) {
-      sum.status = r.status;
-      sum.message = r.message;
-      sum.total_time_s = elapsed();
-      return out;
-    }
-    if (r.status == SolveStatus::kExact) {
-      if (best.empty()) {
-        // The first feasible path exists now (before its shortcutting).
-        sum.time_to_first_solution_s = elapsed();
-        sum.first_solution_cost = cost.Evaluate(r.points).total;
+    const bool lattice_turn = lattice.Due(best, lower_bound);
+    if (!lattice_turn && options.max_solves > 0 && sum.solves >= options.max_solves) break;
+    if (lattice_turn) {
+      lattice.Run(best, checker, cost, start.p, goal.p, rng, stop);
+    } else {
+      SolveResult r = solver.Solve(start.p, goal.p, stop, rng.engine()());
+      ++sum.solves;
+      if (r.status == SolveStatus::kInvalidStart || r.status == SolveStatus::kInvalidGoal) {
+        sum.status = r.status;
+        sum.message = r.message;
+        sum.total_time_s = elapsed();
+        return out;
       }
-      Points pts = ShortcutPath(r.points, checker, cost, options.shortcut_attempts, rng, stop);
-      const double c = cost.Evaluate(pts).total;
-      if (c < best_cost) {
-        best = std::move(pts);
-        best_cost = c;
-        ++sum.improvements;
+      if (r.status == SolveStatus::kExact) {
+        if (best.empty()) {
+          // The first feasible path exists now (before its shortcutting).
+          sum.time_to_first_solution_s = elapsed();
+          sum.first_solution_cost = cost.Evaluate(r.points).total;
+        }
+        best.Offer(r.points, options.shortcut_attempts, checker, cost, rng, stop);
+      } else if (best.empty() && r.distance_to_goal < partial_distance) {
+        partial = std::move(r.points);
+        partial_distance = r.distance_to_goal;
+        partial_message = r.message;
       }
-    } else if (best.empty() && r.distance_to_goal < partial_distance) {
-      partial = std::move(r.points);
-      partial_distance = r.distance_to_goal;
-      partial_message = r.message;
     }
     if (!best.empty() && options.best_path_shortcut_attempts > 0) {
-      Points pts = ShortcutPath(best, checker, cost, options.best_path_shortcut_attempts, rng, stop);
-      const double c = cost.Evaluate(pts).total;
-      if (c < best_cost) {
-        best = std::move(pts);
-        best_cost = c;
-        ++sum.improvements;
-      }
+      best.Offer(best.points, options.best_path_shortcut_attempts, checker, cost, rng, stop);
     }
   }
+  sum.improvements = best.improvements;
+  sum.lattice_passes = lattice.searches();
+  sum.lattice_paths = lattice.paths();
   sum.total_time_s = elapsed();
   if (!best.empty()) {
     sum.status = SolveStatus::kExact;
-    out.path = MakePath(best, start.yaw_rad, goal.yaw_rad);
-    sum.cost = cost.Evaluate(best);
-    sum.message = fmt::format("{} solve(s), {} improvement(s); stopped: {}", sum.solves,
-                              sum.improvements,
+    out.path = MakePath(best.points, start.yaw_rad, goal.yaw_rad);
+    sum.cost = cost.Evaluate(best.points);
+    sum.message = fmt::format("{} solve(s), {} lattice path(s), {} improvement(s); stopped: {}",
+                              sum.solves, sum.lattice_paths, sum.improvements,
                               at_lower_bound ? "the straight-line lower bound was reached"
                                              : StopReasonName(sum.termination));
     return out;

@@ -160,6 +160,101 @@ TEST(RefineRrt, IsCancellableFromAnotherThread) {
   EXPECT_EQ(by_token.Check(), StopReason::kCancelled);
 }
 
+// A 20 x 20 x 3 m room, a wall x = 9..11 with a narrow gap (y 11.5..12.5, a
+// corridor 0.262 m wide for the 0.369 m clearance) near the straight line from
+// (2, 10) to (18, 10) and a wide one (y > 16) far from it. At x = 10 a path
+// through the narrow gap has y in [11.869, 12.131], so it is at least
+// 2 sqrt(8^2 + 1.869^2) = 16.431 m long; one through the wide gap has
+// y >= 16.369, at least 2 sqrt(8^2 + 6.369^2) = 20.45 m. Shortcutting never
+// moves a path from one gap to the other (the wall lies between).
+struct TwoGapWorld {
+  TwoGapWorld() : world(Box(0, 0, 0, 20, 20, 3)) {
+    world.AddBox(V(9, 0, 0), V(11, 11.5, 3));
+    world.AddBox(V(9, 12.5, 0), V(11, 16, 3));
+    checker = std::make_unique<ClearanceValidityChecker>(&world, world.Bounds(), ValidityOptions{});
+    CostOptions co;
+    co.weights = CostWeights::LengthOnly();
+    co.required_clearance_m = checker->required_clearance();
+    cost = std::make_unique<CostModel>(&world, co);
+  }
+  RefineResult Plan(std::uint64_t seed, int lattice_passes) const {
+    auto solver = MakeRrtConnectSolver(checker.get());
+    RefineOptions ro;
+    ro.seed = seed;
+    ro.max_solves = 1;
+    ro.lattice_passes = lattice_passes;
+    return RefineRrt(*solver, *checker, *cost, W(2, 10, 1.5), W(18, 10, 1.5), StopCondition{}, ro);
+  }
+  BoxWorld world;
+  std::unique_ptr<ClearanceValidityChecker> checker;
+  std::unique_ptr<CostModel> cost;
+};
+
+TEST(RefineRrt, LatticePassesLeaveTheFirstPathsClassWhenACheaperOneExists) {
+  const TwoGapWorld w;
+  constexpr double kNarrowMin = 16.431, kWideMin = 20.45;
+  int wide_without = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    // One solve and its shortcuts, no time budget: the iterations bound the call.
+    const RefineResult rrt_only = w.Plan(seed, 0);
+    ASSERT_EQ(rrt_only.summary.status, SolveStatus::kExact);
+    EXPECT_EQ(rrt_only.summary.lattice_passes, 0);
+    if (rrt_only.summary.cost.length >= kWideMin) ++wide_without;
+    const RefineResult r = w.Plan(seed, 3);
+    ASSERT_EQ(r.summary.status, SolveStatus::kExact);
+    EXPECT_EQ(r.summary.solves, 1);
+    EXPECT_GE(r.summary.lattice_paths, 1);
+    ExpectValidPath(*w.checker, Positions(r.path));
+    // Through the narrow gap, within 1 % of its lower bound.
+    EXPECT_GT(r.summary.cost.length, kNarrowMin - 1e-9) << "seed " << seed;
+    EXPECT_LT(r.summary.cost.length, kNarrowMin * 1.01) << "seed " << seed;
+  }
+  // The premise: RRT-Connect's first path takes the wide gap for most seeds and
+  // shortcutting keeps it there.
+  EXPECT_GE(wide_without, 3);
+}
+
+TEST(RefineRrt, LatticePathsRespectTheYawLimitAndTheStopConditions) {
+  BoxWorld world(Box(0, 0, 0, 20, 20, 3));
+  world.AddBox(V(9, 0, 0), V(11, 11.5, 3));
+  world.AddBox(V(9, 12.5, 0), V(11, 16, 3));
+  ValidityOptions vo;
+  vo.max_yaw_change_rad = 30.0 * std::numbers::pi / 180.0;
+  ClearanceValidityChecker checker(&world, world.Bounds(), vo);
+  CostOptions co;  // the full cost of equation (1)
+  co.required_clearance_m = checker.required_clearance();
+  CostModel cost(&world, co);
+  auto solver = MakeRrtConnectSolver(&checker);
+  RefineOptions ro;
+  ro.lattice_passes = 3;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    ro.seed = seed;
+    ro.max_solves = 2;
+    const RefineResult r = RefineRrt(*solver, checker, cost, W(2, 10, 1.5), W(18, 10, 1.5), StopCondition{}, ro);
+    ASSERT_EQ(r.summary.status, SolveStatus::kExact);
+    EXPECT_TRUE(YawLimitOk(checker, Positions(r.path)));
+    ExpectValidPath(checker, Positions(r.path));
+    EXPECT_LE(r.summary.cost.total, r.summary.first_solution_cost + 1e-12);
+  }
+  // A cost threshold met by the first path ends the call before any pass.
+  StopCondition stop;
+  stop.WithCostThreshold(1e6);
+  ro.max_solves = 0;
+  const RefineResult r = RefineRrt(*solver, checker, cost, W(2, 10, 1.5), W(18, 10, 1.5), stop, ro);
+  EXPECT_EQ(r.summary.termination, StopReason::kCostThreshold);
+  EXPECT_EQ(r.summary.lattice_passes, 0);
+  // An unreachable goal: no exact path, so no pass, and the partial path.
+  BoxWorld closed(Box(0, 0, 0, 20, 20, 3));
+  closed.AddBox(V(14.5, 0, 0), V(15.5, 20, 3));
+  ClearanceValidityChecker closed_checker(&closed, closed.Bounds(), ValidityOptions{});
+  auto closed_solver = MakeRrtConnectSolver(&closed_checker);
+  const RefineResult p = RefineRrt(*closed_solver, closed_checker, cost, W(2, 10, 1.5), W(18, 10, 1.5),
+                                   StopCondition::Timeout(0.02), ro);
+  EXPECT_EQ(p.summary.status, SolveStatus::kPartial);
+  EXPECT_EQ(p.summary.termination, StopReason::kTimeout);
+  EXPECT_EQ(p.summary.lattice_passes, 0);
+}
+
 TEST(ShortcutPath, NeverRaisesTheCostAndKeepsEverySegmentValid) {
   WallWorld w;
   CostOptions co;  // the full cost of equation (1), with obstacle proximity

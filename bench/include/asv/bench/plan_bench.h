@@ -45,8 +45,10 @@ struct ScenarioBenchOptions {
   // OMPL comparison: budgets (s) and seeds per planner and budget; empty: skipped.
   std::vector<double> compare_budgets_s = {0.005, 0.020, 0.100};
   int compare_seeds = 10;
+  // Refine_RRT's lattice passes (RefineOptions::lattice_passes); 0: RRT restarts only.
+  int lattice_passes = 3;
   // start / goal finite, seeds >= 1, budget_s and resolution_m positive and
-  // finite, lattice_m finite, compare budgets positive and finite, compare_seeds >= 1.
+  // finite, lattice_m finite, compare budgets positive and finite, compare_seeds >= 1, lattice_passes >= 0.
   Status Validate() const;
 };
 
@@ -80,10 +82,13 @@ Result<ScenarioBenchResult> RunScenarioBench(const Scenario& scenario,
                                              const ScenarioBenchOptions& options);
 
 struct MovingAiBenchOptions {
-  int count = 200;        // the first N queries of the file
+  int count = 200;        // N queries of the file (fewer when it ends)
   double time_s = 0.100;  // Refine_RRT budget per query
   std::uint64_t seed = 1;
-  Status Validate() const;  // count >= 1, time_s positive and finite
+  int lattice_passes = 3;  // as ScenarioBenchOptions::lattice_passes
+  // The queries first .. first + count - 1 (0-based) of the file.
+  int first = 0;
+  Status Validate() const;  // count >= 1, first >= 0, time_s positive and finite, lattice_passes >= 0
 };
 
 struct MovingAiQueryResult {

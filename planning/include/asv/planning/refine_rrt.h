@@ -1,6 +1,8 @@
 // Refine_RRT, Algorithm 1 of the paper (section 1.2): repeat solveRRT while
 // time < timeout, not preempted and pathCost >= threshold; keep the cheapest
-// path under the cost of equation (1). Each new path is shortcut where that lowers
+// path under the cost of equation (1). After the first exact path, lattice passes
+// (any-angle graph search, RefineOptions::lattice_passes) offer paths of other
+// homotopy classes. Each new path is shortcut where that lowers
 // the cost (random partial shortcuts between points on the path, Geraerts and
 // Overmars, plus greedy waypoint removal), and the best path keeps being
 // shortcut between solves. If the stop comes before any solution, the result is
@@ -26,7 +28,31 @@ struct RefineOptions {
   int shortcut_attempts = 150;
   int best_path_shortcut_attempts = 100;
   // Stop after this many solves (memory and test bound); <= 0: no limit.
+  // Lattice passes do not count as solves: they are bounded by lattice_passes.
   int max_solves = 0;
+  // Lattice passes after the first exact path, before further solves: pass k
+  // (k = 0 .. lattice_passes - 1) runs Lazy Theta* (lattice_search.h) at the
+  // spacing max(checker.Resolution(), L / (lattice_divisions * 4^k)), L the
+  // length of the best path when the passes begin (a pass whose spacing is
+  // clamped to the one before is skipped); its path, shortcut like a solve's,
+  // replaces the best when cheaper. A graph search sees every corridor of the
+  // lattice, so the result leaves the homotopy class of the first RRT path when
+  // the lattice holds a cheaper one. A pass may use half the time left and at
+  // most lattice_max_expansions expansions; one that runs out ends the passes.
+  // 0 (the default): RRT restarts only, as before the passes existed; a pass
+  // costs up to a few milliseconds where the RRT's first path takes tens of
+  // microseconds, so callers with tight planning times opt in. 3 passes are
+  // what the planning benchmark (`asv bench plan`) measures.
+  // The passes run only while the best cost exceeds the straight-line lower
+  // bound (CostModel::LowerBound) by more than this fraction: no other class can
+  // save more than that excess.
+  double lattice_min_excess = 0.02;
+  // The passes search with weighted A* (LatticeSearchOptions::heuristic_weight):
+  // the class they find is at most that factor longer than the lattice's best.
+  int lattice_passes = 0;
+  double lattice_divisions = 16.0;
+  double lattice_heuristic_weight = 1.2;
+  long long lattice_max_expansions = 100000;  // per pass
   Status Validate() const;
 };
 
@@ -38,6 +64,8 @@ struct RefineSummary {
   StopReason termination = StopReason::kNone;
   std::string message;
   int solves = 0;          // solveRRT calls
+  int lattice_passes = 0;  // lattice searches run (RefineOptions::lattice_passes)
+  int lattice_paths = 0;   // of them, those that found a path
   int improvements = 0;    // times the kept path got cheaper
   // Wall clock from the call to the first feasible (exact) path, as solveRRT
   // returned it, before shortcutting; -1 when no exact path was found.
