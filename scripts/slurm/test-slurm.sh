@@ -20,12 +20,7 @@ WORK=${2:-$(mktemp -d /tmp/asv_slurm.XXXXXX)}
 mkdir -p "$WORK"
 cleanup() { bash "$HERE/one-node-cluster.sh" stop "$WORK/cluster"; [ -n "$KEEP" ] || rm -rf "$WORK"; }
 trap cleanup EXIT
-cat > "$WORK/campaign.yaml" <<'YAML'
-scenarios: [indoor-test2, wall-pi]
-seeds: 1-6
-perception: oracle
-pose: mocap
-YAML
+cp "$HERE/../sweep/campaign-2x6.yaml" "$WORK/campaign.yaml"
 eval "$(bash "$HERE/one-node-cluster.sh" start "$WORK/cluster")"
 sinfo
 start=$(date +%s)

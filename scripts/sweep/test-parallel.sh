@@ -21,12 +21,7 @@ mkdir -p "$WORK"
 [ -z "${2:-}" ] && trap 'rm -rf "$WORK"' EXIT
 HERE=$(cd "$(dirname "$0")" && pwd)
 export LP_NUM_THREADS=1
-cat > "$WORK/campaign.yaml" <<'YAML'
-scenarios: [indoor-test2, wall-pi]
-seeds: 1-6
-perception: oracle
-pose: mocap
-YAML
+cp "$HERE/campaign-2x6.yaml" "$WORK/campaign.yaml"
 fail() { echo "test-parallel: FAIL: $*" >&2; exit 1; }
 trap 'echo "test-parallel: FAIL: line $LINENO: $BASH_COMMAND" >&2' ERR
 
