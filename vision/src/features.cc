@@ -43,6 +43,97 @@ double ParabolaPeak(double a, double b, double c) {
   return std::clamp(0.5 * (a - c) / den, -1.0, 1.0);
 }
 
+
+// Bucket grid of an image: cells of bucket_width_px x bucket_height_px, the
+// last column / row cut at the image edge; corners count only at least border_px
+// inside the image.
+struct BucketGrid {
+  int cols = 0, rows = 0;  // cells across / down
+  int w = 0, h = 0, border = 0, width = 0, height = 0;
+  // Cell of an integer pixel, -1 when the pixel lies within the border.
+  int CellOf(int u, int v) const {
+    if (u < border || v < border || u >= width - border || v >= height - border) return -1;
+    return (v / h) * cols + u / w;
+  }
+};
+
+// Appends to *corners the FAST corners at `threshold` (non-maximum suppressed)
+// that cv::FAST over the whole image would give at integer pixels inside
+// `rect`, with the same positions, scores and order (row-major): FAST reads 3 px
+// around a candidate and non-maximum suppression the scores of its 8 neighbours,
+// so the detector runs on `rect` grown by 4 px (cut at the image edge).
+void FastInRect(const cv::Mat& grey, const cv::Rect& rect, int threshold,
+                std::vector<cv::KeyPoint>* corners) {
+  constexpr int kMargin = 4;
+  const cv::Rect padded =
+      cv::Rect(rect.x - kMargin, rect.y - kMargin, rect.width + 2 * kMargin, rect.height + 2 * kMargin) &
+      cv::Rect(0, 0, grey.cols, grey.rows);
+  std::vector<cv::KeyPoint> local;
+  cv::FAST(grey(padded), local, threshold, /*nonmaxSuppression=*/true, cv::FastFeatureDetector::TYPE_9_16);
+  for (cv::KeyPoint& k : local) {
+    k.pt.x += static_cast<float>(padded.x);
+    k.pt.y += static_cast<float>(padded.y);
+    if (rect.contains(cv::Point(cvRound(k.pt.x), cvRound(k.pt.y)))) corners->push_back(k);
+  }
+}
+
+// FAST corners of the image, as indices into *corners by bucket (each bucket in
+// row-major order). With a fallback threshold, a bucket holding no corner of at
+// least fast_threshold takes the corners down to the fallback threshold; those
+// are detected only in such buckets (runs of neighbouring cells in one bucket row
+// at a time). OpenCV's FAST score of a detected corner is the largest threshold
+// at which it is still detected, independent of the threshold it was detected
+// at, so a corner scores >= fast_threshold exactly when it is detected at
+// fast_threshold, and non-maximum suppression among the lower-threshold corners
+// never removes such a corner: the result equals detecting at the fallback
+// threshold over the whole image and dropping the weak corners of buckets that
+// have a strong one.
+std::vector<std::vector<int>> BucketCorners(const cv::Mat& grey, const FeatureOptions& options,
+                                            std::vector<cv::KeyPoint>* corners) {
+  BucketGrid g;
+  g.w = options.bucket_width_px;
+  g.h = options.bucket_height_px;
+  g.cols = (grey.cols + g.w - 1) / g.w;
+  g.rows = (grey.rows + g.h - 1) / g.h;
+  g.border = options.border_px;
+  g.width = grey.cols;
+  g.height = grey.rows;
+  std::vector<std::vector<int>> buckets(static_cast<std::size_t>(g.cols * g.rows));
+  const auto assign = [&](std::size_t first, const std::vector<char>* only) {
+    for (std::size_t i = first; i < corners->size(); ++i) {
+      const int cell = g.CellOf(cvRound((*corners)[i].pt.x), cvRound((*corners)[i].pt.y));
+      if (cell >= 0 && (only == nullptr || (*only)[cell])) buckets[cell].push_back(static_cast<int>(i));
+    }
+  };
+  cv::FAST(grey, *corners, options.fast_threshold, /*nonmaxSuppression=*/true,
+           cv::FastFeatureDetector::TYPE_9_16);
+  assign(0, nullptr);
+  if (options.fallback_fast_threshold <= 0) return buckets;
+
+  std::vector<char> empty(buckets.size());
+  for (std::size_t c = 0; c < buckets.size(); ++c) empty[c] = buckets[c].empty();
+  const std::size_t first_weak = corners->size();
+  // Pixels where corners count: [border, width - border) x [border, height - border).
+  const cv::Rect inside(g.border, g.border, g.width - 2 * g.border, g.height - 2 * g.border);
+  for (int r = 0; r < g.rows; ++r) {
+    for (int c = 0; c < g.cols;) {
+      if (!empty[r * g.cols + c]) {
+        ++c;
+        continue;
+      }
+      int end = c;
+      while (end < g.cols && empty[r * g.cols + end]) ++end;
+      const cv::Rect run = cv::Rect(c * g.w, r * g.h, (end - c) * g.w, g.h) & inside;
+      if (run.area() > 0) FastInRect(grey, run, options.fallback_fast_threshold, corners);
+      c = end;
+    }
+  }
+  // Row-major within each bucket: the runs of one bucket row are disjoint in x
+  // and visited left to right, and each run's corners come out row-major.
+  assign(first_weak, &empty);
+  return buckets;
+}
+
 }  // namespace
 
 Status FeatureOptions::Validate() const {
@@ -75,30 +166,9 @@ Result<ImageFeatures> ExtractFeatures(const cv::Mat& grey, const FeatureOptions&
   ComputeSobel8(grey, &out.du, &out.dv);
 
   std::vector<cv::KeyPoint> corners;
-  const bool fallback = options.fallback_fast_threshold > 0;
-  cv::FAST(grey, corners, fallback ? options.fallback_fast_threshold : options.fast_threshold,
-           /*nonmaxSuppression=*/true, cv::FastFeatureDetector::TYPE_9_16);
-
-  // Bucketing: keep the strongest max_per_bucket corners of each cell.
-  const int bx = (grey.cols + options.bucket_width_px - 1) / options.bucket_width_px;
-  const int by = (grey.rows + options.bucket_height_px - 1) / options.bucket_height_px;
-  std::vector<std::vector<int>> buckets(static_cast<std::size_t>(bx * by));
-  const int b = options.border_px;
-  for (int i = 0; i < static_cast<int>(corners.size()); ++i) {
-    const int u = cvRound(corners[i].pt.x), v = cvRound(corners[i].pt.y);
-    if (u < b || v < b || u >= grey.cols - b || v >= grey.rows - b) continue;
-    buckets[(v / options.bucket_height_px) * bx + u / options.bucket_width_px].push_back(i);
-  }
-  for (auto& bucket : buckets) {
+  std::vector<std::vector<int>> buckets = BucketCorners(grey, options, &corners);
+  for (std::vector<int>& bucket : buckets) {
     const auto stronger = [&](int a, int c) { return corners[a].response > corners[c].response; };
-    if (fallback) {
-      // OpenCV's FAST response is the largest threshold at which the corner
-      // is still detected: strong corners are those with response >= fast_threshold.
-      const auto weak = [&](int a) { return corners[a].response < options.fast_threshold; };
-      if (!std::all_of(bucket.begin(), bucket.end(), weak)) {
-        bucket.erase(std::remove_if(bucket.begin(), bucket.end(), weak), bucket.end());
-      }
-    }
     if (static_cast<int>(bucket.size()) > options.max_per_bucket) {
       std::nth_element(bucket.begin(), bucket.begin() + options.max_per_bucket - 1, bucket.end(),
                        stronger);

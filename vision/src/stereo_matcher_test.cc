@@ -3,7 +3,10 @@
 #include "asv/vision/stereo_matcher.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/features2d.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -101,6 +104,56 @@ TEST(Features, FallbackThresholdFillsOnlyBucketsWithoutStrongCorners) {
   EXPECT_EQ(count(b, true), count(a, true));
   with_fallback.fallback_fast_threshold = 12;  // not below fast_threshold
   EXPECT_FALSE(ExtractFeatures(img, with_fallback).ok());
+}
+
+TEST(Features, FallbackCornersAreThoseOfAWholeImageDetectionAtTheFallbackThreshold) {
+  // Patches of full, 1/12 and 1/30 contrast on a grid that does not line up with
+  // the buckets, so weak buckets form runs of several lengths, border the image
+  // edges and sit next to strong ones.
+  cv::Mat img = testing::RandomTexture(333, 251, 9);
+  for (int y = 0; y < img.rows; y += 37) {
+    for (int x = 0; x < img.cols; x += 45) {
+      const int k = (x / 45 + 2 * (y / 37)) % 3;
+      if (k == 0) continue;
+      const double gain = k == 1 ? 1.0 / 12.0 : 1.0 / 30.0;
+      cv::Mat patch = img(cv::Rect(x, y, 45, 37) & cv::Rect(0, 0, img.cols, img.rows));
+      patch.convertTo(patch, CV_8U, gain, 128.0 * (1.0 - gain));
+    }
+  }
+  FeatureOptions o;
+  o.fallback_fast_threshold = 3;
+  o.max_per_bucket = 100000;  // keep every candidate
+  o.subpixel = false;
+  const ImageFeatures f = *ExtractFeatures(img, o);
+
+  // Reference: detect at the fallback threshold over the whole image; a bucket
+  // with a corner of at least fast_threshold keeps only those.
+  std::vector<cv::KeyPoint> all;
+  cv::FAST(img, all, o.fallback_fast_threshold, true, cv::FastFeatureDetector::TYPE_9_16);
+  const int bx = (img.cols + 31) / 32;
+  std::vector<std::vector<cv::KeyPoint>> cells(static_cast<std::size_t>(bx * ((img.rows + 31) / 32)));
+  for (const cv::KeyPoint& k : all) {
+    const int u = cvRound(k.pt.x), v = cvRound(k.pt.y);
+    if (u < 8 || v < 8 || u >= img.cols - 8 || v >= img.rows - 8) continue;
+    cells[(v / 32) * bx + u / 32].push_back(k);
+  }
+  std::vector<std::array<int, 3>> expected;
+  int weak_cells = 0;
+  for (const auto& cell : cells) {
+    bool strong = false;
+    for (const cv::KeyPoint& k : cell) strong |= k.response >= o.fast_threshold;
+    weak_cells += !strong && !cell.empty();
+    for (const cv::KeyPoint& k : cell) {
+      if (!strong || k.response >= o.fast_threshold) {
+        expected.push_back({cvRound(k.pt.y), cvRound(k.pt.x), static_cast<int>(k.response)});
+      }
+    }
+  }
+  std::sort(expected.begin(), expected.end());
+  std::vector<std::array<int, 3>> got;
+  for (const Feature& p : f.features) got.push_back({p.v, p.u, static_cast<int>(p.response)});
+  EXPECT_GE(weak_cells, 10);
+  EXPECT_EQ(got, expected);
 }
 
 TEST(Features, RejectsColourAndTinyImages) {
