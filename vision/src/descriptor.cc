@@ -76,15 +76,4 @@ Descriptor DescriptorAt(const cv::Mat& du, const cv::Mat& dv, int u, int v) {
   return d;
 }
 
-std::uint32_t DescriptorDistance(const Descriptor& a, const Descriptor& b) {
-  const __m128i* pa = reinterpret_cast<const __m128i*>(a.bytes.data());
-  const __m128i* pb = reinterpret_cast<const __m128i*>(b.bytes.data());
-  __m128i acc = _mm_setzero_si128();
-  for (int i = 0; i < kDescriptorBytes / 16; ++i) {
-    acc = _mm_add_epi64(acc, _mm_sad_epu8(_mm_load_si128(pa + i), _mm_load_si128(pb + i)));
-  }
-  return static_cast<std::uint32_t>(_mm_cvtsi128_si32(acc) +
-                                    _mm_cvtsi128_si32(_mm_srli_si128(acc, 8)));
-}
-
 }  // namespace asv::vision

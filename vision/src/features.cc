@@ -3,6 +3,7 @@
 #include "asv/vision/features.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <opencv2/features2d.hpp>
@@ -12,27 +13,50 @@
 namespace asv::vision {
 namespace {
 
-// Shi-Tomasi response (smaller eigenvalue of the structure tensor) over a 5 x 5
-// window of the 8-bit Sobel images at (u, v). Precondition: 2 px inside.
-double MinEigen(const cv::Mat& du, const cv::Mat& dv, int u, int v) {
-  // Integer sums: each product is at most 128^2 and 25 of them fit in 32 bits;
-  // exact, so the same values as summing in double in any order.
-  int sxx_i = 0, syy_i = 0, sxy_i = 0;
-  for (int y = v - 2; y <= v + 2; ++y) {
-    const std::uint8_t* rx = du.ptr<std::uint8_t>(y) + (u - 2);
-    const std::uint8_t* ry = dv.ptr<std::uint8_t>(y) + (u - 2);
-    for (int x = 0; x < 5; ++x) {
-      const int gx = static_cast<int>(rx[x]) - 128;
-      const int gy = static_cast<int>(ry[x]) - 128;
-      sxx_i += gx * gx;
-      syy_i += gy * gy;
-      sxy_i += gx * gy;
-    }
+// Structure tensor sums (integers: each product is at most 128^2 and 25 of
+// them fit in 32 bits, so every order of summation gives the same values).
+struct Tensor {
+  int xx = 0, yy = 0, xy = 0;
+  void Add(int gx, int gy, int sign) {
+    xx += sign * gx * gx;
+    yy += sign * gy * gy;
+    xy += sign * gx * gy;
   }
-  const double sxx = sxx_i, syy = syy_i, sxy = sxy_i;
+};
+
+// Smaller eigenvalue of a structure tensor.
+double MinEigen(const Tensor& t) {
+  const double sxx = t.xx, syy = t.yy, sxy = t.xy;
   const double tr = 0.5 * (sxx + syy);
   const double det = sxx * syy - sxy * sxy;
   return tr - std::sqrt(std::max(0.0, tr * tr - det));
+}
+
+// Shi-Tomasi responses (MinEigen of the structure tensor over a 5 x 5 window of
+// the 8-bit Sobel images) centred at (u, v) and its four neighbours, as
+// {centre, u - 1, u + 1, v - 1, v + 1}. A neighbour's window is the centre's
+// with one line of 5 pixels left out and one taken in. Precondition: 3 px inside.
+std::array<double, 5> MinEigenCross(const cv::Mat& du, const cv::Mat& dv, int u, int v) {
+  const auto g = [&](int x, int y, int sign, Tensor* t) {
+    t->Add(static_cast<int>(du.ptr<std::uint8_t>(y)[x]) - 128,
+           static_cast<int>(dv.ptr<std::uint8_t>(y)[x]) - 128, sign);
+  };
+  Tensor c;
+  for (int y = v - 2; y <= v + 2; ++y) {
+    for (int x = u - 2; x <= u + 2; ++x) g(x, y, 1, &c);
+  }
+  Tensor left = c, right = c, up = c, down = c;
+  for (int k = -2; k <= 2; ++k) {
+    g(u + 2, v + k, -1, &left);
+    g(u - 3, v + k, 1, &left);
+    g(u - 2, v + k, -1, &right);
+    g(u + 3, v + k, 1, &right);
+    g(u + k, v + 2, -1, &up);
+    g(u + k, v - 3, 1, &up);
+    g(u + k, v - 2, -1, &down);
+    g(u + k, v + 3, 1, &down);
+  }
+  return {MinEigen(c), MinEigen(left), MinEigen(right), MinEigen(up), MinEigen(down)};
 }
 
 // Vertex offset of the parabola through (-1, a), (0, b), (1, c), in [-1, 1];
@@ -181,12 +205,8 @@ Result<ImageFeatures> ExtractFeatures(const cv::Mat& grey, const FeatureOptions&
       f.response = corners[i].response;
       f.uv = Eigen::Vector2d(f.u, f.v);
       if (options.subpixel) {
-        const double c = MinEigen(out.du, out.dv, f.u, f.v);
-        const double dx = ParabolaPeak(MinEigen(out.du, out.dv, f.u - 1, f.v), c,
-                                       MinEigen(out.du, out.dv, f.u + 1, f.v));
-        const double dy = ParabolaPeak(MinEigen(out.du, out.dv, f.u, f.v - 1), c,
-                                       MinEigen(out.du, out.dv, f.u, f.v + 1));
-        f.uv += Eigen::Vector2d(dx, dy);
+        const std::array<double, 5> r = MinEigenCross(out.du, out.dv, f.u, f.v);
+        f.uv += Eigen::Vector2d(ParabolaPeak(r[1], r[0], r[2]), ParabolaPeak(r[3], r[0], r[4]));
       }
       out.features.push_back(f);
     }
