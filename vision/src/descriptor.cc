@@ -76,4 +76,61 @@ Descriptor DescriptorAt(const cv::Mat& du, const cv::Mat& dv, int u, int v) {
   return d;
 }
 
+void DescriptorDistancesAlongRow(const Descriptor& ref, const cv::Mat& du, const cv::Mat& dv, int v,
+                                 int u_lo, int u_hi, std::vector<std::uint32_t>* out) {
+  const int n = u_hi - u_lo + 1;
+  out->resize(static_cast<std::size_t>(n));
+  // For pattern row y (0..5: v-5, v-3, .., v+5) and parity p: the (du, dv) pairs
+  // of columns c0 + p, c0 + p + 2, ... (c0 = u_lo - 5), so the descriptor at u
+  // reads 6 pairs (4 on rows 0 and 5) from pair (u - u_lo) / 2 of parity
+  // (u - u_lo) % 2. 16 bytes of slack for the last 16-byte load.
+  const int cols = n + 10;              // columns c0 .. u_hi + 5
+  const int pairs = (cols + 1) / 2;     // pairs per parity
+  const int stride = 2 * pairs + 16;
+  std::vector<std::uint8_t> planes(static_cast<std::size_t>(12 * stride), 0);
+  const int c0 = u_lo - 5;
+  for (int y = 0; y < 6; ++y) {
+    const std::uint8_t* a = du.ptr<std::uint8_t>(v - 5 + 2 * y) + c0;
+    const std::uint8_t* b = dv.ptr<std::uint8_t>(v - 5 + 2 * y) + c0;
+    std::uint8_t* even = &planes[static_cast<std::size_t>((2 * y) * stride)];
+    std::uint8_t* odd = &planes[static_cast<std::size_t>((2 * y + 1) * stride)];
+    int c = 0;
+    for (; c + 16 <= cols; c += 16) {  // 16 columns: 8 even and 8 odd pairs
+      const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + c));
+      const __m128i y_ = _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + c));
+      const __m128i lo = _mm_unpacklo_epi8(x, y_), hi = _mm_unpackhi_epi8(x, y_);
+      const auto low_half = [](__m128i w) { return _mm_srai_epi32(_mm_slli_epi32(w, 16), 16); };
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(even + c), _mm_packs_epi32(low_half(lo), low_half(hi)));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(odd + c),
+                       _mm_packs_epi32(_mm_srai_epi32(lo, 16), _mm_srai_epi32(hi, 16)));
+    }
+    for (; c < cols; ++c) {
+      std::uint8_t* dst = (c % 2 == 0 ? even : odd) + 2 * (c / 2);
+      dst[0] = a[c];
+      dst[1] = b[c];
+    }
+  }
+  // The reference in the same order: rows 0 and 5 (8 bytes), rows 1..4 (12).
+  const std::uint8_t* r = ref.bytes.data();
+  const __m128i mask12 = _mm_setr_epi32(-1, -1, -1, 0);
+  const __m128i r0 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(r));
+  const __m128i r5 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(r + 56));
+  __m128i rm[4];
+  for (int k = 0; k < 4; ++k) {
+    rm[k] = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(r + 8 + 12 * k)), mask12);
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::size_t par = static_cast<std::size_t>(i % 2), at = static_cast<std::size_t>(2 * (i / 2));
+    const auto row = [&](int y) { return &planes[(2 * y + par) * stride + at]; };
+    __m128i acc = _mm_sad_epu8(r0, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row(0) + 2)));
+    acc = _mm_add_epi64(acc, _mm_sad_epu8(r5, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row(5) + 2))));
+    for (int k = 0; k < 4; ++k) {
+      const __m128i x = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row(k + 1))), mask12);
+      acc = _mm_add_epi64(acc, _mm_sad_epu8(rm[k], x));
+    }
+    (*out)[static_cast<std::size_t>(i)] =
+        static_cast<std::uint32_t>(_mm_cvtsi128_si32(acc) + _mm_cvtsi128_si32(_mm_srli_si128(acc, 8)));
+  }
+}
+
 }  // namespace asv::vision

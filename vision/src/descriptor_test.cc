@@ -35,6 +35,28 @@ TEST(Descriptor, BytesAreTheSobelSamplesOfThePatternRowByRowUpToTheBorder) {
   }
 }
 
+TEST(Descriptor, DistancesAlongARowAreThoseOfTheDescriptorsThere) {
+  const cv::Mat img = testing::RandomTexture(96, 40, 6);
+  cv::Mat du, dv;
+  ComputeSobel8(img, &du, &dv);
+  const Descriptor ref = DescriptorAt(du, dv, 50, 20);
+  std::vector<std::uint32_t> got;
+  const int r = kDescriptorRadiusPx;
+  for (int v : {r, 17, 40 - 1 - r}) {
+    for (int u_lo = r; u_lo < 96 - r; u_lo += 7) {
+      for (int u_hi = u_lo; u_hi < 96 - r; u_hi += 5) {
+        DescriptorDistancesAlongRow(ref, du, dv, v, u_lo, u_hi, &got);
+        ASSERT_EQ(got.size(), static_cast<std::size_t>(u_hi - u_lo + 1));
+        for (int u = u_lo; u <= u_hi; ++u) {
+          ASSERT_EQ(got[u - u_lo], DescriptorDistance(ref, DescriptorAt(du, dv, u, v))) << u << "," << v;
+        }
+      }
+    }
+  }
+  DescriptorDistancesAlongRow(ref, du, dv, 20, 50, 50, &got);
+  EXPECT_EQ(got, std::vector<std::uint32_t>{0u});
+}
+
 TEST(Descriptor, DistanceIsTheSumOfAbsoluteByteDifferences) {
   Descriptor a, b;
   int expected = 0;

@@ -62,10 +62,9 @@ RowSearch DenseRow(const Descriptor& ref, const ImageFeatures& to, int v, int u_
   u_lo = std::max(u_lo, r);
   u_hi = std::min(u_hi, to.width - 1 - r);
   if (u_hi - u_lo < 2 || v < r || v >= to.height - r) return s;
-  costs->resize(static_cast<std::size_t>(u_hi - u_lo + 1));
+  DescriptorDistancesAlongRow(ref, to.du, to.dv, v, u_lo, u_hi, costs);
   for (int u = u_lo; u <= u_hi; ++u) {
-    const std::uint32_t c = DescriptorDistance(ref, DescriptorAt(to.du, to.dv, u, v));
-    (*costs)[u - u_lo] = c;
+    const std::uint32_t c = (*costs)[u - u_lo];
     if (c < s.best) {
       s.best = c;
       s.best_u = u;

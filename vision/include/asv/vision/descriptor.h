@@ -6,6 +6,7 @@
 #include <emmintrin.h>
 
 #include <cstdint>
+#include <vector>
 
 #include <opencv2/core/mat.hpp>
 
@@ -22,6 +23,14 @@ void ComputeSobel8(const cv::Mat& grey, cv::Mat* du, cv::Mat* dv);
 // least kDescriptorRadiusPx from the image border; du and dv are CV_8UC1 of one size.
 inline constexpr int kDescriptorRadiusPx = 5;
 Descriptor DescriptorAt(const cv::Mat& du, const cv::Mat& dv, int u, int v);
+
+// Distances from ref to the descriptors along row v: (*out)[i] =
+// DescriptorDistance(ref, DescriptorAt(du, dv, u_lo + i, v)) for u_lo <= u <= u_hi
+// (resized to u_hi - u_lo + 1). Faster than that loop from about 16 columns on:
+// the six pattern rows are rearranged once so that every descriptor's samples
+// lie contiguous. Precondition: as DescriptorAt's for every u; u_lo <= u_hi.
+void DescriptorDistancesAlongRow(const Descriptor& ref, const cv::Mat& du, const cv::Mat& dv, int v,
+                                 int u_lo, int u_hi, std::vector<std::uint32_t>* out);
 
 // Sum of absolute byte differences, 0 .. 255 * kDescriptorBytes. Inline: the
 // matchers call it for every candidate pair.
