@@ -36,8 +36,8 @@ static_assert(kPattern[0].du == -3 && kPattern[0].dv == -5 && kPattern[3].du == 
 
 void ComputeSobel8(const cv::Mat& grey, cv::Mat* du, cv::Mat* dv) {
   cv::Mat gx, gy;
-  cv::Sobel(grey, gx, CV_16S, 1, 0, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
-  cv::Sobel(grey, gy, CV_16S, 0, 1, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
+  // Both 3x3 Sobel derivatives (CV_16S) in one pass.
+  cv::spatialGradient(grey, gx, gy, 3, cv::BORDER_REPLICATE);
   // 3x3 Sobel spans +-1020; a quarter of it plus 128, saturated, keeps the sign
   // and the usual range of texture gradients in 8 bits.
   gx.convertTo(*du, CV_8U, 0.25, 128.0);

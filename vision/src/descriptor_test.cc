@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <utility>
 #include <vector>
 
 #include "stereo_matcher_testdata.h"
@@ -55,6 +58,28 @@ TEST(Descriptor, DistancesAlongARowAreThoseOfTheDescriptorsThere) {
   }
   DescriptorDistancesAlongRow(ref, du, dv, 20, 50, 50, &got);
   EXPECT_EQ(got, std::vector<std::uint32_t>{0u});
+}
+
+TEST(Descriptor, SobelImagesAreAQuarterOfThe3x3SobelPlus128RoundedAndSaturated) {
+  cv::Mat img = testing::RandomTexture(64, 48, 8);
+  img(cv::Rect(0, 0, 16, 16)).setTo(0);
+  img(cv::Rect(8, 8, 16, 16)).setTo(255);  // steps that saturate
+  cv::Mat du, dv;
+  ComputeSobel8(img, &du, &dv);
+  cv::Mat gx, gy;
+  cv::Sobel(img, gx, CV_16S, 1, 0, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
+  cv::Sobel(img, gy, CV_16S, 0, 1, 3, 1.0, 0.0, cv::BORDER_REPLICATE);
+  int saturated = 0;
+  for (int v = 0; v < img.rows; ++v) {
+    for (int u = 0; u < img.cols; ++u) {
+      for (const auto& [g, d] : {std::pair{&gx, &du}, std::pair{&gy, &dv}}) {
+        const double want = std::clamp(std::nearbyint(g->at<std::int16_t>(v, u) * 0.25 + 128.0), 0.0, 255.0);
+        ASSERT_EQ(d->at<std::uint8_t>(v, u), want) << u << "," << v;
+        saturated += want == 0.0 || want == 255.0;
+      }
+    }
+  }
+  EXPECT_GT(saturated, 10);
 }
 
 TEST(Descriptor, DistanceIsTheSumOfAbsoluteByteDifferences) {
