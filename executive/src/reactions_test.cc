@@ -230,6 +230,23 @@ TEST(BackOff, RefusedStartBacksOffToTheNearestAcceptedOne) {
   EXPECT_LT((f.p() - goal).norm(), 0.15);
 }
 
+// In a map that keeps unknown space, a refused start 0.30 m from a wall with
+// unknown cubes 0.30 m behind it: the only accepted starts nearby lie towards
+// the unknown cubes, which may hold a surface the camera has not seen. The
+// back-off does not go there (the hull's sphere would come closer to them than
+// it is); the vehicle stays where it is.
+TEST(BackOff, DoesNotBackTowardsUnknownSpace) {
+  const Eigen::Vector3d start(1.0, 1.0, 1.0), goal(1.0, 3.0, 1.0);
+  Flight f(true, start, goal);
+  Fill(&f.grid, {0.75, 0.05, 0.05}, {1.25, 3.95, 2.95}, mapping::CellState::kFree);
+  Fill(&f.grid, {1.35, 0.05, 0.05}, {1.35, 3.95, 2.95}, mapping::CellState::kObstacle);
+  f.Start();
+  double min_x = start.x();
+  f.Run(SecondsToNs(20), [&](SimTimeNs) { min_x = std::min(min_x, f.p().x()); });
+  EXPECT_EQ(f.Count("back_off"), 0);
+  EXPECT_GT(min_x, start.x() - 0.01);
+}
+
 // A goal the map holds 0.05 m inside the planner's clearance of a wall (map
 // noise beside an inspection target) is moved to the nearest valid point
 // within the goal tolerance, and the flight arrives there; a goal deeper

@@ -47,7 +47,9 @@ SupervisorContext::SupervisorContext(const mapping::VoxelGrid* g, const Aabb& b,
   vo.min_distance_approach_m = o.approach_min_distance_m;
   if (KeepsUnknown(*g, o)) {
     vo.max_pitch_unknown_rad = o.unknown_max_pitch_rad;
+    vo.max_descent_unknown_rad = o.unknown_max_descent_rad;
     vo.unknown_probe_half_height_m = 0.5 * VehicleBodySize().z();
+    vo.unknown_probe_radius_m = 0.5 * VehicleBodySize().head<2>().norm();
   }
   checker = std::make_unique<planning::ClearanceValidityChecker>(&map, b, vo);
   planning::CostOptions co;
@@ -198,11 +200,16 @@ bool SupervisorContext::BackOffSegmentClear(const Eigen::Vector3d& p, const Eige
   const double h = 0.5 * grid->resolution();
   const double floor_m = std::min(map.DistanceToObstacle(p), opt.vehicle_radius_m);
   const bool unknown = MapKeepsUnknown();
+  // Unknown space may hold a surface the camera has not seen: the hull's
+  // sphere comes no closer to it than it is at the start.
+  const double r = opt.vehicle_radius_m;
+  const double floor_u = unknown ? std::min(grid->DistanceToUnknown(p, r), r) : 0.0;
   const int n = std::max(1, static_cast<int>(std::ceil((q - p).norm() / h)));
   for (int k = 1; k <= n; ++k) {
     const Eigen::Vector3d s = p + (q - p) * (static_cast<double>(k) / n);
     if (map.DistanceToObstacle(s) < floor_m) return false;
-    if (unknown && grid->StateAt(s) == mapping::CellState::kUnknown) return false;
+    if (unknown && (grid->StateAt(s) == mapping::CellState::kUnknown || grid->DistanceToUnknown(s, r) < floor_u))
+      return false;
   }
   return true;
 }

@@ -129,7 +129,8 @@ struct SupervisorContext {
   // of half a cube (21^3 points, the nearest accepted one wins),
   // reachable in a straight line along which the obstacle distance stays at
   // least the smaller of p's and the vehicle radius and (in a map that keeps
-  // unknown space) no sample is in an unknown cube (BackOffSegmentClear).
+  // unknown space) no sample is in an unknown cube or closer to one than the
+  // smaller of p's distance and the vehicle radius (BackOffSegmentClear).
   // nullopt when p is a valid start or no such point exists.
   static constexpr double kBackOffMaxM = 0.5;
   std::optional<Eigen::Vector3d> BackOffTarget(const Eigen::Vector3d& p) const;
