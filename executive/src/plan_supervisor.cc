@@ -57,6 +57,8 @@ Status PlanSupervisorOptions::Validate() const {
     return Status::InvalidInput("vehicle radius > 0 and distances >= 0 required");
   if (!(unknown_max_pitch_rad > 0 && unknown_max_pitch_rad <= 1.5707963267948966))
     return Status::InvalidInput("unknown_max_pitch_rad must be in (0, pi/2]");
+  if (!(unknown_max_descent_rad > 0 && unknown_max_descent_rad <= 1.5707963267948966))
+    return Status::InvalidInput("unknown_max_descent_rad must be in (0, pi/2]");
   return Status::Ok();
 }
 

@@ -61,6 +61,12 @@ Status ValidityOptions::Validate() const {
   if (!(max_pitch_unknown_rad > 0.0 && max_pitch_unknown_rad <= std::numbers::pi / 2 + 1e-12)) {
     return Status::InvalidInput("max_pitch_unknown_rad must be in (0, pi/2]");
   }
+  if (!(max_descent_unknown_rad > 0.0 && max_descent_unknown_rad <= std::numbers::pi / 2 + 1e-12)) {
+    return Status::InvalidInput("max_descent_unknown_rad must be in (0, pi/2]");
+  }
+  if (!(unknown_probe_radius_m >= 0.0 && std::isfinite(unknown_probe_radius_m))) {
+    return Status::InvalidInput("unknown_probe_radius_m must be finite and >= 0");
+  }
   if (!(unknown_probe_half_height_m >= 0.0 && std::isfinite(unknown_probe_half_height_m))) {
     return Status::InvalidInput("unknown_probe_half_height_m must be finite and >= 0");
   }
@@ -92,9 +98,31 @@ double SegmentPitch(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 ClearanceValidityChecker::ClearanceValidityChecker(const MapQuery* map, const Aabb& bounds,
                                                    const ValidityOptions& options)
     : map_(map), bounds_(bounds), options_(options), required_(options.RequiredClearance()),
-      sin_max_pitch_(std::sin(options.max_pitch_rad)), sin_max_pitch_unknown_(std::sin(options.max_pitch_unknown_rad)) {
+      sin_max_pitch_(std::sin(options.max_pitch_rad)), sin_max_pitch_unknown_(std::sin(options.max_pitch_unknown_rad)),
+      sin_max_descent_unknown_(std::sin(options.max_descent_unknown_rad)) {
   ASV_CHECK(map_ != nullptr, "ClearanceValidityChecker needs a map");
   ASV_CHECK(options_.Validate().ok(), options_.Validate().message());
+  if (options_.max_descent_unknown_rad < std::numbers::pi / 2) {
+    // The body's lower half and the mode's distance below it, in layers no
+    // farther apart than a cube from the centre line down, each a lattice of
+    // one cube's pitch inside the reach plus a ring of 16 points on it: every
+    // cube the cylinder overlaps by more than a sliver holds a probe.
+    const double h = map_->Resolution();
+    const double r = options_.unknown_probe_radius_m;
+    const double depth = options_.unknown_probe_half_height_m + (required_ - options_.vehicle_radius_m);
+    const int n = static_cast<int>(std::floor(r / h));
+    const int layers = 1 + static_cast<int>(std::ceil(depth / h - 1e-9));
+    for (int l = 0; l < layers; ++l) {
+      const double z = layers > 1 ? -depth * l / (layers - 1) : 0.0;
+      for (int y = -n; y <= n; ++y)
+        for (int x = -n; x <= n; ++x)
+          if (std::hypot(x * h, y * h) <= r) descent_probes_.emplace_back(x * h, y * h, z);
+      for (int k = 0; k < 16; ++k) {
+        const double a = k * std::numbers::pi / 8;
+        descent_probes_.emplace_back(r * std::cos(a), r * std::sin(a), z);
+      }
+    }
+  }
 }
 
 double ClearanceValidityChecker::Margin(const Eigen::Vector3d& p) const {
@@ -125,6 +153,17 @@ bool ClearanceValidityChecker::CrossesUnknown(const Eigen::Vector3d& a, const Ei
   return false;
 }
 
+bool ClearanceValidityChecker::LowersOntoUnknown(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  const double step = 0.5 * map_->Resolution();
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector3d s = a + (b - a) * (static_cast<double>(i) / n);
+    for (const Eigen::Vector3d& o : descent_probes_)
+      if (map_->CellAt(s + o) == MapCell::kUnknown) return true;
+  }
+  return false;
+}
+
 bool ClearanceValidityChecker::StateValid(const Eigen::Vector3d& p) const {
   return Margin(p) >= 0.0;
 }
@@ -146,6 +185,10 @@ bool ClearanceValidityChecker::MotionValid(const Eigen::Vector3d& a,
   if (!map_->SegmentClear(a, b, required_)) return false;
   if (len > 0.0 && options_.max_pitch_unknown_rad < std::numbers::pi / 2 &&
       std::abs(d.z()) > sin_max_pitch_unknown_ * len + 1e-12 && CrossesUnknown(a, b)) {
+    return false;
+  }
+  if (len > 0.0 && !descent_probes_.empty() && -d.z() > sin_max_descent_unknown_ * len + 1e-12 &&
+      LowersOntoUnknown(a, b)) {
     return false;
   }
   if (options_.unknown == UnknownPolicy::kForbid) {

@@ -105,6 +105,35 @@ TEST(ClearanceValidityChecker, SteepSegmentsIntoUnknownSpaceAreInvalid) {
   EXPECT_TRUE(off.MotionValid(V(1, 1, 4), V(2, 1, 6)));
 }
 
+// An object seen only from the side: the top of the box [3, 4] x [3, 4] x [0, 1]
+// was never observed (unknown). A steep descent that lowers the body (reach
+// 0.354 m, bottom 0.10 m below the centre) onto it or to within the mode's
+// distance (0.10 m) of it is refused; one that stops above that or passes beside it, a steep descent away from unknown space above,
+// a shallow descent the camera watches and a climb are not.
+TEST(ClearanceValidityChecker, SteepDescentsOntoUnknownSpaceAreInvalid) {
+  BoxWorld world(Box(0, 0, 0, 10, 10, 10));
+  world.SetUnknown(V(3, 3, 0), V(4, 4, 1));
+  ValidityOptions o = Opts();
+  o.max_descent_unknown_rad = 10.0 * std::numbers::pi / 180.0;
+  ClearanceValidityChecker c(&world, world.Bounds(), o);
+  EXPECT_FALSE(c.MotionValid(V(3.5, 3.5, 2.5), V(3.5, 3.5, 1.05)));  // bottom ends 0.05 m inside
+  EXPECT_FALSE(c.MotionValid(V(3.5, 3.5, 2.5), V(3.5, 3.5, 1.15)));  // 0.05 m above: inside md
+  EXPECT_TRUE(c.MotionValid(V(3.5, 3.5, 2.5), V(3.5, 3.5, 1.25)));   // 0.15 m above
+  EXPECT_FALSE(c.MotionValid(V(4.3, 3.5, 2.0), V(4.3, 3.5, 0.5)));   // reach 0.05 m over its side
+  EXPECT_TRUE(c.MotionValid(V(4.4, 3.5, 2.0), V(4.4, 3.5, 0.5)));    // 0.05 m beside it
+  EXPECT_FALSE(c.MotionValid(V(2.2, 3.5, 1.5), V(4.8, 3.5, 0.7)));   // 17 degrees, into it
+  EXPECT_TRUE(c.MotionValid(V(3.5, 3.5, 1.05), V(3.5, 3.5, 2.5)));   // the climb out of it
+  EXPECT_TRUE(c.MotionValid(V(1.0, 3.5, 1.1), V(9.0, 3.5, 0.8)));    // 2 degrees: watched
+  // Unknown space above a descent is left behind: only the lower half counts.
+  BoxWorld above(Box(0, 0, 0, 10, 10, 10));
+  above.SetUnknown(V(0, 0, 3), V(10, 10, 10));
+  ClearanceValidityChecker c_above(&above, above.Bounds(), o);
+  EXPECT_TRUE(c_above.MotionValid(V(2, 2, 2.95), V(2, 2, 1.0)));
+  // Off by default.
+  ClearanceValidityChecker off(&world, world.Bounds(), Opts());
+  EXPECT_TRUE(off.MotionValid(V(3.5, 3.5, 2.5), V(3.5, 3.5, 1.05)));
+}
+
 TEST(YawChange, IsTheWrappedHeadingDifference) {
   EXPECT_NEAR(YawChange(V(0, 0, 0), V(1, 0, 0), V(1, 1, 0)), std::numbers::pi / 2, 1e-12);
   EXPECT_NEAR(YawChange(V(0, 0, 0), V(1, 0, 0), V(0, 0.001, 0)), std::numbers::pi - 0.001, 1e-6);

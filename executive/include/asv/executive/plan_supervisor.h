@@ -109,6 +109,13 @@ struct PlanSupervisorOptions {
   // default: flights kept low go around objects instead of over them, past
   // weakly textured faces the sensed map holds less well (bench/RESULTS.md).
   double unknown_max_pitch_rad = 1.5707963267948966;
+  // In a map that keeps unknown space: the steepest a planned segment may
+  // descend where the lower half of the vehicle's body meets unknown cubes
+  // (planning::ValidityOptions::max_descent_unknown_rad). 10 degrees
+  // keeps such a descent inside the forward camera's view; a descent onto
+  // space it has not seen (an object's top seen only from the side) is never
+  // planned. pi/2: no limit.
+  double unknown_max_descent_rad = 0.17453292519943295;
   double pose_recover_dwell_s = 1.0;
   std::uint64_t seed = 1;
   Status Validate() const;

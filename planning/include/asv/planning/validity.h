@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -57,6 +58,19 @@ struct ValidityOptions {
   // observed space may be as steep as max_pitch_rad. pi/2 disables it.
   double max_pitch_unknown_rad = 1.5707963267948966;
   double unknown_probe_half_height_m = 0.10;
+  // Steepest descent of a segment along which the lower half of the body (a
+  // cylinder of radius unknown_probe_radius_m from the centre line down to
+  // unknown_probe_half_height_m below it, and the mode's minimum distance
+  // further down) meets an unknown cube. A forward
+  // camera does not see below a descent steeper than its vertical half field
+  // of view, so such a segment would lower the body onto whatever the unseen
+  // cube holds (the top of an object the camera saw only from the side); a
+  // steep descent through observed space, or a shallow one the camera
+  // watches, stays allowed. pi/2 disables it.
+  double max_descent_unknown_rad = 1.5707963267948966;
+  // The body's reach from its centre line at any heading: half the diagonal
+  // of the 0.50 x 0.50 m footprint.
+  double unknown_probe_radius_m = 0.3535533905932738;
 
   // vehicle_radius_m + the current mode's minimum distance: the smallest allowed
   // DistanceToObstacle of a path point.
@@ -99,7 +113,11 @@ double SegmentPitch(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 // a certified free ball or within half a cube of a checked sample. A segment
 // steeper than max_pitch_unknown_rad is also sampled every half cube for
 // unknown cubes on its centre line and at the body's top and bottom (three
-// CellAt lookups per sample; only steep segments pay it).
+// CellAt lookups per sample; only steep segments pay it). A segment descending
+// more steeply than max_descent_unknown_rad is sampled every half cube for
+// unknown cubes in the lower half of the body and the mode's distance below it
+// (a lattice of one cube's pitch in layers a cube apart; about 135 CellAt
+// lookups per sample for the default body, free-flight distance and cube).
 class ClearanceValidityChecker final : public ValidityChecker {
  public:
   // `map` must outlive the checker. Precondition: options.Validate().ok().
@@ -122,12 +140,17 @@ class ClearanceValidityChecker final : public ValidityChecker {
   // Whether a sample of segment a-b (every half cube), or a point
   // unknown_probe_half_height_m above or below one, lies in an unknown cube.
   bool CrossesUnknown(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  // Whether a sample of segment a-b (every half cube) has an unknown cube at a
+  // point of descent_probes_ from it (the lower half of the body).
+  bool LowersOntoUnknown(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   const MapQuery* map_;
   Aabb bounds_;
   ValidityOptions options_;
   double required_;
   double sin_max_pitch_;
   double sin_max_pitch_unknown_;
+  double sin_max_descent_unknown_;
+  std::vector<Eigen::Vector3d> descent_probes_;
 };
 
 }  // namespace asv::planning
