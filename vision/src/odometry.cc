@@ -147,14 +147,22 @@ void StereoOdometry::DropKeyframe() {
   frames_since_usable_ = 0;
   have_velocity_ = false;
   reinitialised_last_frame_ = false;
+  rotation_since_usable_.setIdentity();
+  rotation_complete_ = true;
 }
 
-Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat& right) {
+Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat& right,
+                                             const std::optional<Eigen::Matrix3d>& R_Ccur_Cprev) {
   const auto t_start = Clock::now();
   if (left.empty() || right.empty() || left.type() != CV_8UC1 || right.type() != CV_8UC1 ||
       left.cols != rig_.camera.width || left.rows != rig_.camera.height ||
       right.size() != left.size()) {
     return Status::InvalidInput("odometry: images must be CV_8UC1 of the rig's size");
+  }
+  if (R_Ccur_Cprev && R_Ccur_Cprev->allFinite()) {
+    rotation_since_usable_ = *R_Ccur_Cprev * rotation_since_usable_;
+  } else {
+    rotation_complete_ = false;
   }
   auto feats_or = ExtractStereoFeatures(left, right, options_.features);
   if (!feats_or.ok()) return feats_or.status();
@@ -170,6 +178,7 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
     } else {
       step.mode = OdometryMode::kLost;
     }
+    if (step.mode != OdometryMode::kLost) RestartRotation();
     step.timings.total_ms = MsSince(t_start);
     return std::move(step);
   }
@@ -196,8 +205,16 @@ Result<OdometryStep> StereoOdometry::Process(const cv::Mat& left, const cv::Mat&
       (window_->entries.empty() || window_->entries.back().keyframe_id != step.new_keyframe_id)) {
     window_->Reset(step.new_keyframe_id);
   }
+  if (step.mode != OdometryMode::kLost) RestartRotation();
   step.timings.total_ms = MsSince(t_start);
   return std::move(step);
+}
+
+// This frame is the new reference of the prediction (usable, or a new
+// keyframe): the callers' rotation is summed from here.
+void StereoOdometry::RestartRotation() {
+  rotation_since_usable_.setIdentity();
+  rotation_complete_ = true;
 }
 
 // Whole-image stereo matching of the current frame, triangulated; once per
@@ -260,11 +277,17 @@ bool StereoOdometry::StartKeyframe(Frame& f) {
 
 // Constant-velocity prediction of this frame relative to the keyframe: the
 // last frame-to-frame motion repeated once per frame since the last usable one
-// (at most 30).
+// (at most 30), its rotation replaced by the callers' when they gave it.
 void StereoOdometry::PredictFromVelocity(Frame& f) const {
   f.prior = last_T_C_Ckf_.value_or(Transform::Identity());
-  for (int k = 0; k <= frames_since_usable_ && k < 30; ++k) f.prior = delta_T_Ccur_Cprev_ * f.prior;
   f.n_pred = static_cast<double>(std::min(frames_since_usable_, 30) + 1);
+  if (!rotation_complete_) {
+    for (int k = 0; k <= frames_since_usable_ && k < 30; ++k) f.prior = delta_T_Ccur_Cprev_ * f.prior;
+    return;
+  }
+  Transform d = Transform::Identity();
+  for (int k = 0; k <= frames_since_usable_ && k < 30; ++k) d = delta_T_Ccur_Cprev_ * d;
+  f.prior = MakeTransform(Eigen::Matrix3d(rotation_since_usable_), d.translation()) * f.prior;
 }
 
 // Rejects an estimate too far from the constant-velocity prediction (see

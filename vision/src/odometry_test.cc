@@ -4,6 +4,8 @@
 // leaving the odometry lost for good.
 #include "asv/vision/odometry.h"
 
+#include <optional>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -249,6 +251,42 @@ TEST(StereoOdometry, RotationFromTheKeyframeStartsANewKeyframe) {
       }
     }
     EXPECT_EQ(keyframes, max_rotation_deg < 100 ? 1 : 0) << max_rotation_deg;
+  }
+}
+
+// A camera turning 0.5 deg per frame about its vertical axis pitches by 5 deg
+// in one frame (a brake): the constant-velocity prediction is 5 deg off,
+// beyond the 3 deg per frame gate, and the frame is not tracked; given the
+// camera's rotation since the last frame (a gyroscope's), the prediction
+// holds it and the frame is tracked, on the true rotation.
+TEST(StereoOdometry, ARotationPriorTracksASuddenPitch) {
+  const StereoRig rig = MakeRig();
+  const cv::Mat texture = testing::RandomTexture(480, 360, 45);
+  const Transform T_Cr_Cl = MakeTransform(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-kBaseline, 0, 0));
+  auto rotation = [](int k) {  // R_C_Cref of frame k
+    const double pitch_deg = k >= 5 ? 5.0 : 0.0;
+    return Eigen::Matrix3d(Eigen::AngleAxisd(DegToRad(pitch_deg), Eigen::Vector3d::UnitX()) *
+                           Eigen::AngleAxisd(DegToRad(0.5 * k), Eigen::Vector3d::UnitY()));
+  };
+  for (const bool with_prior : {false, true}) {
+    StereoOdometry vo(rig, OdometryOptions{});
+    Transform T_Ckf_C0 = Transform::Identity();
+    for (int k = 0; k <= 5; ++k) {
+      const Transform T_C_C0 = MakeTransform(rotation(k), Eigen::Vector3d::Zero());
+      std::optional<Eigen::Matrix3d> prior;
+      if (with_prior && k > 0) prior = rotation(k) * rotation(k - 1).transpose();
+      auto s = vo.Process(PlaneView(texture, rig, T_C_C0), PlaneView(texture, rig, T_Cr_Cl * T_C_C0), prior);
+      ASSERT_TRUE(s.ok()) << s.status().message();
+      if (k == 0) continue;
+      if (k < 5 || with_prior) {
+        ASSERT_EQ(s->mode, OdometryMode::kTracked) << k << " " << s->egomotion.message;
+        const Transform err = (s->egomotion.T_C_Cref * T_Ckf_C0) * T_C_C0.inverse();
+        EXPECT_LT(RadToDeg(RotationAngle(err)), 0.1) << k;
+        if (s->new_keyframe) T_Ckf_C0 = s->egomotion.T_C_Cref * T_Ckf_C0;
+      } else {
+        EXPECT_NE(s->mode, OdometryMode::kTracked) << "the 5 deg pitch passed the gate without a prior";
+      }
+    }
   }
 }
 

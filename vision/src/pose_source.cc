@@ -73,9 +73,19 @@ void VoPoseSource::Predict(const PoseSourceInput& in, bool first, double dt_s) {
       inertial_.Reset(last_t_ns_, filter_before_predict_.Pose(), filter_before_predict_.velocity());
     }
   }
+  rotation_prior_.reset();
   if (inertial_active_) {
+    const Eigen::Quaterniond q_prev = inertial_.orientation();
     for (const ImuSample& s : in.imu) inertial_.Propagate(s);
     inertial_.PropagateTo(in.t_ns);
+    // The propagation alone (no update in between) turned the body by the
+    // bias-corrected gyroscope: the camera's rotation since the last frame,
+    // p_Ccur = R_C_B R_Bcur_Bprev R_B_C p_Cprev, the odometry's prediction.
+    if (!first && !in.imu.empty()) {
+      const Eigen::Matrix3d R_Bprev_Bcur = (q_prev.conjugate() * inertial_.orientation()).toRotationMatrix();
+      const Eigen::Matrix3d R_B_C = rig_.T_B_C0.linear();
+      rotation_prior_ = R_B_C.transpose() * R_Bprev_Bcur.transpose() * R_B_C;
+    }
   }
 }
 
@@ -123,7 +133,7 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
   OdometryStep step;
   step.mode = OdometryMode::kLost;
   if (!in.left.empty() && !in.right.empty()) {
-    auto s = odometry_.Process(in.left, in.right);
+    auto s = odometry_.Process(in.left, in.right, rotation_prior_);
     if (!s.ok()) return s.status();
     step = std::move(s).value();
   }

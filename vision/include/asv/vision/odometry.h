@@ -169,7 +169,15 @@ class StereoOdometry {
   // relocalisation or a keyframe without track points adds a whole-image
   // stereo matching, a keyframe with window_refinement one Ceres problem.
   // The images are not kept beyond the call (a keyframe keeps copies).
-  Result<OdometryStep> Process(const cv::Mat& left, const cv::Mat& right);
+  // `R_Ccur_Cprev`: the left camera's rotation since the previous call
+  // (p_Ccur = R p_Cprev), e.g. integrated from a gyroscope. When every call
+  // since the last usable frame gave one, this frame's prediction (the flow
+  // prediction, the egomotion's starting point and the gate) takes its
+  // rotation from them instead of the constant-velocity model, whose
+  // translation it keeps: a brake or a gust pitches the camera faster than
+  // the model predicts. Without it the prediction is the model's alone.
+  Result<OdometryStep> Process(const cv::Mat& left, const cv::Mat& right,
+                               const std::optional<Eigen::Matrix3d>& R_Ccur_Cprev = std::nullopt);
 
   const StereoRig& rig() const { return rig_; }
   bool has_keyframe() const;
@@ -189,6 +197,7 @@ class StereoOdometry {
   void MakeKeyframe(Frame& f);
   bool StartKeyframe(Frame& f);
   void PredictFromVelocity(Frame& f) const;
+  void RestartRotation();
   void Gate(const Frame& f, EgomotionSummary* e) const;
   void MatchAndEstimate(Frame& f, const FlowPrediction* pred) const;
   void Track(Frame& f) const;
@@ -215,6 +224,10 @@ class StereoOdometry {
   // model of the prediction) and the frames since the last usable one.
   Transform delta_T_Ccur_Cprev_ = Transform::Identity();
   int frames_since_usable_ = 0;
+  // The camera's rotation since the last usable frame from the callers'
+  // R_Ccur_Cprev, and whether every call since then gave one.
+  Eigen::Matrix3d rotation_since_usable_ = Eigen::Matrix3d::Identity();
+  bool rotation_complete_ = true;
   bool have_velocity_ = false;  // delta_T_Ccur_Cprev_ was measured
   bool reinitialised_last_frame_ = false;
 };

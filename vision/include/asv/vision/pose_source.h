@@ -182,6 +182,9 @@ class VoPoseSource final : public PoseSource {
   // inertial propagation; sets the flags of `out`.
   void NoMeasurement(bool first, double dt_s, PoseEstimate* out);
 
+  // The camera's rotation since the last frame from the inertial propagation
+  // (the odometry's rotation prediction); nullopt without IMU samples.
+  std::optional<Eigen::Matrix3d> rotation_prior_;
   StereoRig rig_;
   VoPoseSourceOptions options_;
   StereoOdometry odometry_;
