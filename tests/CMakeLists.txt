@@ -45,10 +45,13 @@ add_test(NAME SweepParallel
 set_tests_properties(SweepParallel PROPERTIES SKIP_RETURN_CODE 77 LABELS "integration;slow"
   TIMEOUT ${ASV_TIMEOUT_SLOW} ENVIRONMENT "LP_NUM_THREADS=1")
 
-# summary.html in headless Chromium (scripts/sweep/test-browser.sh): screenshot
-# not blank, no console error, every plot element with a rendered size.
-# Skipped (77) where chromium is not installed.
+# A run's report.html and summary.html in headless Chromium
+# (scripts/sweep/test-browser.sh): screenshots not blank, no console error,
+# every plot element with a rendered size. The screenshots stay in
+# BUILD/browser-check/ (report.png, summary.png). Skipped (77) where chromium
+# is not installed.
 add_test(NAME SweepBrowser
-  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/sweep/test-browser.sh ${PROJECT_BINARY_DIR})
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/sweep/test-browser.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_BINARY_DIR}/browser-check)
 set_tests_properties(SweepBrowser PROPERTIES SKIP_RETURN_CODE 77 LABELS "integration;slow"
   TIMEOUT ${ASV_TIMEOUT_INTEGRATION})

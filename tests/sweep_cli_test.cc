@@ -60,7 +60,7 @@ TEST_F(SweepCli, EachRunLandsInItsFolderWithEverythingAsvRunWrites) {
   EXPECT_NE(whole_.err.find("4/4 runs done"), std::string::npos) << whole_.err;
   for (const char* id : kRuns) {
     for (const char* f : {"report.json", "events.jsonl", "trajectory_gt.tum", "trajectory_est.tum", "map.bt",
-                          "cloud.pcd", "topdown.png"}) {
+                          "cloud.pcd", "topdown.png", "report.html"}) {
       EXPECT_TRUE(fs::exists(Root() / "whole" / id / f)) << id << "/" << f;
     }
   }

@@ -72,7 +72,7 @@ TEST(SweepHtml, TheSummaryPageIsSelfContainedWithAPlotPerDistributionAndRunLinks
   EXPECT_NE(h.find("Te: execution time (s)"), std::string::npos);
   EXPECT_NE(h.find("Nr: replanning episodes"), std::string::npos);
   EXPECT_EQ(h.find("Lp: path length"), std::string::npos);  // no values: no plot
-  EXPECT_NE(h.find("<a href=\"../sweep/r1/report.json\">r1</a>"), std::string::npos);
+  EXPECT_NE(h.find("<a href=\"../sweep/r1/report.html\">r1</a>"), std::string::npos);
   EXPECT_NE(h.find("failed: &lt;x&gt;"), std::string::npos);
   for (const char* remote : {"src=", "<script", "<link", "url(", "href=\"http"}) {
     EXPECT_EQ(h.find(remote), std::string::npos) << remote;

@@ -204,6 +204,8 @@ class ClosedLoop {
 
   datasets::Trajectory traj_gt_, traj_est_;
   std::vector<Eigen::Vector3d> executed_;
+  std::vector<TickSample> ticks_;             // report.html's time plots
+  std::vector<PoseFrameSample> pose_frames_;  // report.html's pose-source plots
   std::vector<double> vo_ms_;
   // Frames per pose status, and the frames without an accepted VO measurement
   // (lost, re-initialised: tracking and relocalisation failed, rejected).
@@ -270,6 +272,7 @@ Status ClosedLoop::PerceptionTick(SimTimeNs t, const VehicleState& truth) {
     const vision::PoseEstimate& e = *f->est;
     if (f->steer) est_vehicle_->SetEstimate(e.T_W_B, f->T_W_B_true_of_est);
     vo_ms_.push_back(e.timings.total_ms);
+    pose_frames_.push_back({NsToSeconds(e.t_ns), e.stats.inliers, e.timings.total_ms});
     ++pose_status_counts_[vision::ToString(e.status)];
     if (e.status == vision::PoseStatus::kReinitialised || e.status == vision::PoseStatus::kLost ||
         e.status == vision::PoseStatus::kRejected) {
@@ -405,6 +408,7 @@ double ClosedLoop::RequiredClearance() const {
 void ClosedLoop::WorldStage(SimTimeNs t) {
   const sim::WorldObservation obs = world_->Observe(t, RequiredClearance());
   executed_.push_back(world_->truth().T_W_B.translation());
+  ticks_.push_back(TickSampleOf(t, world_->truth(), est_vehicle_->State(), obs.clearance_m));
   for (const sim::CollisionEvent& c : obs.collisions) {
     log_.Emit(c.t, "collision").Add("object", c.object).Add("speed_mps", c.speed_mps);
   }
@@ -480,6 +484,8 @@ Result<ClosedLoopResult> ClosedLoop::Finish(SimTimeNs t, SimTimeNs t_end) {
   }
   rec.stats = ps_->stats();
   rec.executed = executed_;
+  rec.ticks = std::move(ticks_);
+  rec.pose_frames = std::move(pose_frames_);
   rec.lp_m = 0;
   for (size_t i = 1; i < executed_.size(); ++i) rec.lp_m += (executed_[i] - executed_[i - 1]).norm();
   if (sc_.mission.task == TaskKind::kInspect || sc_.mission.task == TaskKind::kGoTo) {

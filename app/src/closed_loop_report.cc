@@ -14,6 +14,7 @@
 #include "asv/mapping/map_io.h"
 #include "asv/mapping/voxel_grid.h"
 #include "json_text.h"
+#include "report_html.h"
 
 namespace asv::app {
 
@@ -23,6 +24,10 @@ namespace {
 nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 }  // namespace
+
+TickSample TickSampleOf(SimTimeNs t, const VehicleState& truth, const VehicleState& estimate, double clearance_m) {
+  return {NsToSeconds(t), truth.v_W.norm(), clearance_m, (estimate.T_W_B.translation() - truth.T_W_B.translation()).norm()};
+}
 
 nlohmann::json ReportJson(const RunRecord& r, const datasets::Trajectory& gt, const datasets::Trajectory& est) {
   nlohmann::json j;
@@ -108,7 +113,8 @@ std::string EventsJsonl(const executive::EventLog& log) {
 Status WriteRunOutputs(const std::filesystem::path& dir, const Scenario& sc, const RunRecord& rec,
                        const executive::EventLog& log, const datasets::Trajectory& gt,
                        const datasets::Trajectory& est, const mapping::VoxelGrid& grid) {
-  ASV_RETURN_IF_ERROR(WriteFileAtomic(dir / "report.json", JsonText(ReportJson(rec, gt, est), 2) + "\n"));
+  const nlohmann::json report = ReportJson(rec, gt, est);
+  ASV_RETURN_IF_ERROR(WriteFileAtomic(dir / "report.json", JsonText(report, 2) + "\n"));
   ASV_RETURN_IF_ERROR(datasets::WriteTumTrajectory(dir / "trajectory_gt.tum", gt));
   ASV_RETURN_IF_ERROR(datasets::WriteTumTrajectory(dir / "trajectory_est.tum", est));
   ASV_RETURN_IF_ERROR(WriteFileAtomic(dir / "events.jsonl", EventsJsonl(log)));
@@ -116,7 +122,8 @@ Status WriteRunOutputs(const std::filesystem::path& dir, const Scenario& sc, con
   if (!bt.ok()) return bt.status();
   auto pcd = mapping::ExportObstacleCloud(grid, dir / "cloud.pcd");
   if (!pcd.ok()) return pcd.status();
-  return DrawTopDown(dir / "topdown.png", sc, rec, grid);
+  ASV_RETURN_IF_ERROR(DrawTopDown(dir / "topdown.png", sc, rec, grid));
+  return WriteFileAtomic(dir / "report.html", RunReportHtml(sc, rec, log, report, grid));
 }
 
 Status WriteCapturedFrames(const std::filesystem::path& dir, const std::vector<CapturedFrame>& frames) {

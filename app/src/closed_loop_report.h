@@ -1,6 +1,7 @@
 // Outputs of a closed-loop run (ARCHITECTURE.md, `asv run`): report.json with the
 // paper's figures, the two TUM trajectories, events.jsonl, map.bt, cloud.pcd and
-// topdown.png, and the summary table printed at the end.
+// topdown.png, report.html (report_html.h), and the summary table printed at
+// the end.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +17,8 @@
 
 #include "asv/core/scenario.h"
 #include "asv/core/status.h"
+#include "asv/core/time.h"
+#include "asv/core/vehicle_interface.h"
 #include "asv/executive/events.h"
 #include "asv/executive/plan_supervisor.h"
 #include "closed_loop.h"
@@ -35,6 +38,26 @@ struct FaultRecord {
   std::string kind;
   double start_s = 0.0, duration_s = 0.0;
   double est_error_at_end_m = 0.0;
+};
+
+// One control tick of the run, for report.html's time plots (not in
+// report.json): the true state's speed, the hull clearance to the nearest
+// visible object (m; infinity when none is visible, sim::WorldObservation) and
+// the distance between the executive's estimated position and the true one (m).
+struct TickSample {
+  double t_s = 0.0;
+  double speed_mps = 0.0;
+  double clearance_m = 0.0;
+  double est_error_m = 0.0;
+};
+TickSample TickSampleOf(SimTimeNs t, const VehicleState& truth, const VehicleState& estimate, double clearance_m);
+
+// One pose-source frame (vision: the VO step; oracle: the motion capture):
+// its time (s), VO inliers and the whole step's wall time (ms).
+struct PoseFrameSample {
+  double t_s = 0.0;
+  int inliers = 0;
+  double total_ms = 0.0;
 };
 
 struct RunRecord {
@@ -58,6 +81,8 @@ struct RunRecord {
   std::map<std::string, int> pose_status_counts;  // frames per vision::PoseStatus name
   executive::SupervisorStats stats;
   std::vector<Eigen::Vector3d> executed;  // true positions at the control rate
+  std::vector<TickSample> ticks;          // one per control tick, aligned with `executed`
+  std::vector<PoseFrameSample> pose_frames;
   std::size_t n_events = 0;
   // Wall-clock seconds per stage of the loop (closed_loop.cc, StageSeconds).
   std::vector<std::pair<std::string, double>> stage_wall_s;
@@ -71,7 +96,8 @@ std::string EventsJsonl(const executive::EventLog& log);
 // One event's line of events.jsonl, without the newline.
 std::string EventJsonLine(const executive::Event& e);
 
-// Writes every output file into `dir`.
+// Writes every output file into `dir` (report.json, the trajectories,
+// events.jsonl, map.bt, cloud.pcd, topdown.png, report.html).
 Status WriteRunOutputs(const std::filesystem::path& dir, const Scenario& sc, const RunRecord& rec,
                        const executive::EventLog& log, const datasets::Trajectory& gt,
                        const datasets::Trajectory& est, const mapping::VoxelGrid& grid);
