@@ -13,7 +13,7 @@ if(_tests)
   add_dependencies(asv_integration_tests asv)
   asv_apply_flags(asv_integration_tests)
   asv_register_gtests(asv_integration_tests LABEL integration
-    SLOW "^(ClosedLoopRun|ClosedLoopVision|ClosedLoopGoldenFrames|Policy/ClosedLoopPopup|ReplayRendered|MappingTruth|VisionVoEuroc|LowlevelWallPi)\\.")
+    SLOW "^(BenchPaperCli|ClosedLoopRun|ClosedLoopVision|ClosedLoopGoldenFrames|Policy/ClosedLoopPopup|ReplayRendered|MappingTruth|VisionVoEuroc|LowlevelWallPi)\\.")
 
   # ReplayRendered's tests share one rendered sequence: a ctest fixture renders
   # it once (the tests render it themselves when run outside ctest).

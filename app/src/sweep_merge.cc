@@ -93,20 +93,6 @@ Status CollectFolder(const fs::path& dir, std::map<std::string, FoundRun>* runs)
   return Status::Ok();
 }
 
-json Stats(const std::vector<double>& v) {
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  const double mean = sum / static_cast<double>(v.size());
-  double ss = 0.0;
-  for (double x : v) ss += (x - mean) * (x - mean);
-  const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
-  return {{"n", v.size()},
-          {"mean", mean},
-          {"std", sd},
-          {"min", *std::min_element(v.begin(), v.end())},
-          {"max", *std::max_element(v.begin(), v.end())}};
-}
-
 using GroupKey = std::tuple<std::string, std::string, std::string, std::string>;
 
 GroupKey KeyOf(const json& r) {
@@ -137,7 +123,7 @@ json GroupJson(const GroupKey& key, const std::vector<const FoundRun*>& runs) {
     }
   }
   json metrics = json::object();
-  for (const auto& [k, v] : values) metrics[k] = Stats(v);
+  for (const auto& [k, v] : values) metrics[k] = MetricStats(v);
   json dist = json::object();
   for (const std::string& k : DistributionMetrics()) {
     if (values.count(k)) dist[k] = values[k];
@@ -153,6 +139,20 @@ json GroupJson(const GroupKey& key, const std::vector<const FoundRun*>& runs) {
 }
 
 }  // namespace
+
+json MetricStats(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  const double mean = sum / static_cast<double>(v.size());
+  double ss = 0.0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  const double sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0;
+  return {{"n", v.size()},
+          {"mean", mean},
+          {"std", sd},
+          {"min", *std::min_element(v.begin(), v.end())},
+          {"max", *std::max_element(v.begin(), v.end())}};
+}
 
 std::string ReportMode(const json& r) {
   std::string mode = r.value("perception", "?") + "/" + r.value("pose", "?");

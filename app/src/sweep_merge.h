@@ -32,6 +32,10 @@
 
 namespace asv::app {
 
+// {n, mean, std, min, max} of `v` (std: the sample standard deviation, 0 for
+// one value). Precondition: `v` is not empty.
+nlohmann::json MetricStats(const std::vector<double>& v);
+
 // te_s, lp_m, nr, ate_rmse_m.
 const std::vector<std::string>& DistributionMetrics();
 
