@@ -1,5 +1,5 @@
-// `asv bench paper --out DIR [--perception oracle|vision] [--seeds N|TERMS]
-// [--jobs K]`: the paper's experiments as a campaign (bench_paper.h) run by the
+// `asv bench paper [--out DIR] [--perception oracle|vision] [--seeds N|TERMS]
+// [--jobs K]` (DIR default out/paper-<perception>): the paper's experiments as a campaign (bench_paper.h) run by the
 // sweep runner into DIR/runs/<run-id>/ (resumable: a rerun with the same
 // arguments redoes only the runs without a complete report), then
 // DIR/paper.json and DIR/paper.md (Tables 1-3, ours beside the paper's, and the
@@ -28,7 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct PaperArgs {
-  std::string out, perception = "oracle", seeds = "10";
+  std::string out, perception = "oracle", seeds = "10";  // out empty: out/paper-<perception>
   int jobs = 1;
 };
 
@@ -50,7 +50,7 @@ void CollectReports(const Campaign& c, const fs::path& runs_dir, std::map<std::s
 }
 
 int RunPaper(const PaperArgs& a) {
-  if (a.out.empty()) return ReportStatus("bench paper", Status::InvalidInput("--out DIR is required"));
+  if (a.out.empty()) return ReportStatus("bench paper", Status::InvalidInput("--out: an empty folder name"));
   auto seeds = ParsePaperSeeds(a.seeds);
   if (!seeds.ok()) return ReportStatus("bench paper", seeds.status());
   auto campaign = PaperCampaign({a.perception, *seeds});
@@ -86,9 +86,17 @@ int RunPaper(const PaperArgs& a) {
                      {"jobs", a.jobs},
                      {"wall_s", wall_s}};
   res["failing_runs"] = failing;
+  std::string seed_text;
+  for (std::size_t i = 0; i < seeds->size(); ++i) {
+    std::size_t j = i;  // the end of a run of consecutive seeds
+    while (j + 1 < seeds->size() && (*seeds)[j + 1] == (*seeds)[j] + 1) ++j;
+    seed_text += fmt::format("{}{}", seed_text.empty() ? "" : ",", (*seeds)[i]);
+    if (j > i) seed_text += fmt::format("-{}", (*seeds)[j]);
+    i = j;
+  }
   const std::vector<std::string> context = {
       fmt::format("Campaign: {} runs (seeds {}; indoor and wall rows {}/{}, plant rows oracle/mocap), run folders in "
-                  "{}.", campaign->runs.size(), a.seeds, a.perception, pose, runs_dir.string()),
+                  "{}.", campaign->runs.size(), seed_text, a.perception, pose, runs_dir.string()),
       fmt::format("This invocation: {} run(s) run with --jobs {} ({} complete already) in {:.0f} s wall clock; {} run(s) "
                   "without a complete report.", outcome->completed + outcome->errors, a.jobs, outcome->skipped, wall_s,
                   outcome->errors)};
@@ -108,12 +116,16 @@ void AddBenchPaperCommand(CLI::App& root, CommandTable& table) {
   CLI::App* bench = FindOrAddSubcommand(root, "bench", "Benchmarks");
   CLI::App* sub = bench->add_subcommand("paper", "The paper's Tables 1-3 reproduced, ours beside the paper's");
   auto a = std::make_shared<PaperArgs>();
-  sub->add_option("--out", a->out, "folder: runs/<run-id>/, paper.md, paper.json (a rerun resumes)");
+  sub->add_option("--out", a->out, "folder: runs/<run-id>/, paper.md, paper.json (a rerun resumes; default out/paper-<perception>)");
   sub->add_option("--perception", a->perception, "of the indoor and wall rows: oracle (motion capture) or vision "
                                                  "(VO pose); the plant rows always fly the oracle")->capture_default_str();
   sub->add_option("--seeds", a->seeds, "N (seeds 1..N) or seed terms (1-3, 2,5-6)")->capture_default_str();
   sub->add_option("--jobs", a->jobs, "runs at a time (processes)")->check(CLI::Range(1, 256))->capture_default_str();
-  table.Add(sub, [a] { return RunPaper(*a); });
+  table.Add(sub, [a, sub] {
+    PaperArgs args = *a;
+    if (sub->count("--out") == 0) args.out = "out/paper-" + args.perception;
+    return RunPaper(args);
+  });
 }
 
 }  // namespace asv::app
