@@ -53,6 +53,8 @@ TEST(HtmlSvg, NiceTicksAreRoundStepsThatCoverTheRange) {
     EXPECT_LE(t.back(), hi + 1e-9 * step);
     EXPECT_LT(hi - t.back(), step * (1 + 1e-9));
   }
+  // 0.3 to 9 m in about 5 steps: step 2 (with 4 steps it would be 5, one value only).
+  EXPECT_EQ(NiceTicks(0.3, 9.0, 5), (std::vector<double>{2, 4, 6, 8}));
 }
 
 TEST(HtmlSvg, DecimationKeepsEveryBucketsExtremesAndTheGlobalOnes) {

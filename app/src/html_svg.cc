@@ -160,7 +160,7 @@ std::string TimePlotSvg(const std::string& title, const std::vector<TimeSeries>&
       "<svg class=\"timeplot\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {} {}\" width=\"{}\" height=\"{}\" "
       "role=\"img\"><title>{}</title><text class=\"label\" x=\"{}\" y=\"16\">{}</text>",
       kPlotWidth, height, kPlotWidth, height, HtmlEscape(title), kPlotMargin, HtmlEscape(title));
-  for (double v : NiceTicks(lo, hi, 4)) {
+  for (double v : NiceTicks(lo, hi, 5)) {
     svg += fmt::format("<line class=\"grid\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/><text class=\"axis\" x=\"{}\" "
                        "y=\"{}\" text-anchor=\"end\">{}</text>",
                        x0, Coord(Y(v)), x1, Coord(Y(v)), x0 - 4, Coord(Y(v) + 4), ShortNum(v));

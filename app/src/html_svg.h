@@ -46,8 +46,9 @@ inline constexpr double kPlotWidth = 640, kPlotLabelWidth = 220, kPlotRowHeight 
 // "no data". Every drawn box is <rect class="box">, every median <line class="median">.
 std::string BoxPlotSvg(const std::string& title, const std::vector<std::pair<std::string, std::vector<double>>>& rows);
 
-// Round axis values covering [lo, hi]: about `n` steps of 1, 2 or 5 x 10^k.
-// Precondition: lo < hi (finite), n >= 1.
+// Round axis values covering [lo, hi]: about `n` steps of 1, 2 or 5 x 10^k
+// (the smallest such step >= (hi - lo) / n, so under 2.5 (hi - lo) / n: with
+// n >= 5 at least two values). Precondition: lo < hi (finite), n >= 1.
 std::vector<double> NiceTicks(double lo, double hi, int n);
 
 // Time-plot geometry: the plot area spans x in [kTimePlotLeft, kPlotWidth -

@@ -24,7 +24,7 @@ mkdir -p "$WORK"
 [ -n "$KEEP" ] || trap 'rm -rf "$WORK"' EXIT
 fail() { echo "test-browser: FAIL: $*" >&2; exit 1; }
 export LP_NUM_THREADS=1
-printf 'scenarios: [indoor-test2, wall-pi]\nseeds: 1-2\nperception: oracle\npose: mocap\noptions: {max_time: 90}\n' \
+printf 'scenarios: [indoor-test2, wall-pi]\nseeds: 1-2\nperception: oracle\npose: mocap\noptions: {max_time: 300}\n' \
   > "$WORK/campaign.yaml"
 rm -rf "$WORK/sweep" "$WORK/summary"
 "$ASV" sweep "$WORK/campaign.yaml" --out "$WORK/sweep" --jobs 2 2>/dev/null || fail "sweep"
