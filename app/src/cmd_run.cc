@@ -117,7 +117,9 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     auto r = RunClosedLoop(o);
     SetInterruptPolled(false);
     if (!r.ok()) return ReportStatus("run", r.status());
-    if (InterruptRequested()) {
+    // The report says whether the loop stopped for the signal: one that came
+    // after the mission's last tick does not change its outcome.
+    if (r->message == "interrupted") {
       std::fprintf(stderr, "asv run: interrupted (report in %s)\n", r->out_dir.c_str());
       return 1;
     }
