@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <future>
+#include <optional>
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -80,6 +81,11 @@ Result<std::unique_ptr<PerceptionStage>> PerceptionStage::Create(const ClosedLoo
   if (vision || !o.capture_times_s.empty()) {
     render::RenderOptions ropt;
     ropt.seed = DeriveSeed(o.seed, "render");
+    // Two rasterizer threads: the pair is drawn while the worker runs the
+    // odometry and the cloud, and the loop waits for whichever ends last, so
+    // a core the worker leaves idle draws. llvmpipe's images do not depend on
+    // the thread count.
+    ropt.threads = 2;
     auto r = render::StereoRenderer::Create(sc, ropt);
     if (!r.ok()) return r.status();
     m.renderer = std::move(*r);
@@ -109,25 +115,32 @@ Result<PerceptionFrame> PerceptionStage::Frame(SimTimeNs t, const Transform& T_W
 Result<vision::PoseEstimate> PerceptionStage::VisionWork(const vision::PoseSourceInput& frame, double odometer) {
   Impl& m = *impl_;
   const auto w0 = Clock::now();
+  // The mapping cloud at every kCloudEveryFrames-th frame: a cube counts a
+  // new inlier (or loses one to a ray) only from a camera position 5 cm
+  // from the last one it counted (the grid's hover guard), and at the
+  // indoor 0.3 m/s the camera moves 2 cm per frame, 6 cm per cloud: every
+  // cloud still counts, where clouds 4 cm apart counted at every second one.
+  // The worker's period bounds the loop's speed, and the cloud is most of it:
+  // it needs the images only, so it runs beside the odometry (its points are
+  // placed by the frame's pose once both are done).
+  std::future<Result<vision::StereoCloud>> cloud_job;
+  if (m.cloud_builder && m.vision_frame % kCloudEveryFrames == 0) {
+    cloud_job = std::async(std::launch::async,
+                           [&m, &frame] { return m.cloud_builder->Compute(frame.left, frame.right); });
+  }
   Result<vision::PoseEstimate> r = m.pose_source->Update(frame);
+  std::optional<Result<vision::StereoCloud>> cloud;
+  if (cloud_job.valid()) cloud.emplace(cloud_job.get());
   // Only measured poses build the map: a degraded frame's points would be
   // placed by a pose that is a hold or a prediction, not a measurement.
   if (r.ok() && !r->degraded) {
     std::vector<Eigen::Vector3d> points = r->points_W;
-    // The mapping cloud at every kCloudEveryFrames-th frame: a cube counts a
-    // new inlier (or loses one to a ray) only from a camera position 5 cm
-    // from the last one it counted (the grid's hover guard), and at the
-    // indoor 0.3 m/s the camera moves 2 cm per frame, 6 cm per cloud: every
-    // cloud still counts, where clouds 4 cm apart counted at every second one.
-    // The worker's period bounds the loop's speed, and the cloud is most of it.
-    if (m.cloud_builder && m.vision_frame % kCloudEveryFrames == 0) {
-      auto cloud = m.cloud_builder->Compute(frame.left, frame.right);
-      if (cloud.ok()) {
-        const Transform T_W_C = r->T_W_B * m.rig.T_B_C0;
-        points.reserve(points.size() + cloud->points_C.size());
-        for (const Eigen::Vector3d& p : cloud->points_C) points.push_back(T_W_C * p);
-        timings_.worker_cloud += cloud->time_ms / 1e3;
-      }
+    if (cloud && cloud->ok()) {
+      const vision::StereoCloud& c = **cloud;
+      const Transform T_W_C = r->T_W_B * m.rig.T_B_C0;
+      points.reserve(points.size() + c.points_C.size());
+      for (const Eigen::Vector3d& p : c.points_C) points.push_back(T_W_C * p);
+      timings_.worker_cloud += c.time_ms / 1e3;
     }
     if (!points.empty()) {
       const auto i0 = Clock::now();
