@@ -102,6 +102,9 @@ ClearanceValidityChecker::ClearanceValidityChecker(const MapQuery* map, const Aa
       sin_max_descent_unknown_(std::sin(options.max_descent_unknown_rad)) {
   ASV_CHECK(map_ != nullptr, "ClearanceValidityChecker needs a map");
   ASV_CHECK(options_.Validate().ok(), options_.Validate().message());
+  // The centre line and the body's top and bottom.
+  const Eigen::Vector3d up(0.0, 0.0, options_.unknown_probe_half_height_m);
+  pitch_probes_ = {Eigen::Vector3d::Zero(), up, -up};
   if (options_.max_descent_unknown_rad < std::numbers::pi / 2) {
     // The body's lower half and the mode's distance below it, in layers no
     // farther apart than a cube from the centre line down, each a lattice of
@@ -139,26 +142,13 @@ double ClearanceValidityChecker::Margin(const Eigen::Vector3d& p) const {
   return margin;
 }
 
-bool ClearanceValidityChecker::CrossesUnknown(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-  const double step = 0.5 * map_->Resolution();
-  const Eigen::Vector3d up(0.0, 0.0, options_.unknown_probe_half_height_m);
-  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
-  for (int i = 0; i <= n; ++i) {
-    const Eigen::Vector3d s = a + (b - a) * (static_cast<double>(i) / n);
-    if (map_->CellAt(s) == MapCell::kUnknown || map_->CellAt(s + up) == MapCell::kUnknown ||
-        map_->CellAt(s - up) == MapCell::kUnknown) {
-      return true;
-    }
-  }
-  return false;
-}
-
-bool ClearanceValidityChecker::LowersOntoUnknown(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+bool ClearanceValidityChecker::MeetsUnknown(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                            const std::vector<Eigen::Vector3d>& probes) const {
   const double step = 0.5 * map_->Resolution();
   const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
   for (int i = 0; i <= n; ++i) {
     const Eigen::Vector3d s = a + (b - a) * (static_cast<double>(i) / n);
-    for (const Eigen::Vector3d& o : descent_probes_)
+    for (const Eigen::Vector3d& o : probes)
       if (map_->CellAt(s + o) == MapCell::kUnknown) return true;
   }
   return false;
@@ -184,11 +174,11 @@ bool ClearanceValidityChecker::MotionValid(const Eigen::Vector3d& a,
   }
   if (!map_->SegmentClear(a, b, required_)) return false;
   if (len > 0.0 && options_.max_pitch_unknown_rad < std::numbers::pi / 2 &&
-      std::abs(d.z()) > sin_max_pitch_unknown_ * len + 1e-12 && CrossesUnknown(a, b)) {
+      std::abs(d.z()) > sin_max_pitch_unknown_ * len + 1e-12 && MeetsUnknown(a, b, pitch_probes_)) {
     return false;
   }
   if (len > 0.0 && !descent_probes_.empty() && -d.z() > sin_max_descent_unknown_ * len + 1e-12 &&
-      LowersOntoUnknown(a, b)) {
+      MeetsUnknown(a, b, descent_probes_)) {
     return false;
   }
   if (options_.unknown == UnknownPolicy::kForbid) {

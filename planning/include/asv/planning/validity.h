@@ -137,12 +137,12 @@ class ClearanceValidityChecker final : public ValidityChecker {
  private:
   // Free margin of p (>= 0 when valid), -1 when invalid.
   double Margin(const Eigen::Vector3d& p) const;
-  // Whether a sample of segment a-b (every half cube), or a point
-  // unknown_probe_half_height_m above or below one, lies in an unknown cube.
-  bool CrossesUnknown(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
-  // Whether a sample of segment a-b (every half cube) has an unknown cube at a
-  // point of descent_probes_ from it (the lower half of the body).
-  bool LowersOntoUnknown(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  // Whether a sample of segment a-b (every half cube) has an unknown cube at
+  // one of `probes` (offsets from the sample): pitch_probes_ (the centre line,
+  // unknown_probe_half_height_m above and below it) or descent_probes_ (the
+  // lower half of the body).
+  bool MeetsUnknown(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                    const std::vector<Eigen::Vector3d>& probes) const;
   const MapQuery* map_;
   Aabb bounds_;
   ValidityOptions options_;
@@ -150,6 +150,7 @@ class ClearanceValidityChecker final : public ValidityChecker {
   double sin_max_pitch_;
   double sin_max_pitch_unknown_;
   double sin_max_descent_unknown_;
+  std::vector<Eigen::Vector3d> pitch_probes_;
   std::vector<Eigen::Vector3d> descent_probes_;
 };
 
