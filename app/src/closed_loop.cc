@@ -128,22 +128,23 @@ std::string TargetProblem(const Scenario& sc) {
   return problem;
 }
 
-// The map: the paper's inlier-count grid, 0.10 m cubes; initially free, or
-// unknown for vision with unknown_space.
-mapping::VoxelGridOptions MapOptions(const ClosedLoopOptions& o) {
+}  // namespace
+
+mapping::VoxelGridOptions ClosedLoopMapOptions(const ClosedLoopOptions& o) {
   const Scenario& sc = o.scenario;
   mapping::VoxelGridOptions gopt;
   gopt.resolution_m = 0.10;
   gopt.max_distance_m = 2.0;
   gopt.max_range_m = 8.0;
-  // The vehicle stays inside the bounds (the planner keeps its hull inside): the
-  // distance field is not kept beyond them, so a ground plane at the bounds'
-  // floor (the plant) costs its halo above the ground only.
-  gopt.distance_clip_min = sc.bounds.min;
-  gopt.distance_clip_max = sc.bounds.max;
+  // The body's centre stays inside the bounds; its hull and the clearances it
+  // keeps reach beyond them.
+  gopt.distance_clip_min = sc.bounds.min - Eigen::Vector3d(kDistanceClipMarginM, kDistanceClipMarginM, 0.0);
+  gopt.distance_clip_max = sc.bounds.max + Eigen::Vector3d::Constant(kDistanceClipMarginM);
   if (o.perception == PerceptionMode::kVision && o.unknown_space) gopt.initial_state = mapping::CellState::kUnknown;
   return gopt;
 }
+
+namespace {
 
 // The planner's space: the scenario's bounds less, at the top and bottom, half
 // the hull's height plus the free-flight tracking tolerance, so the hull stays
@@ -169,7 +170,7 @@ struct FaultState {
 class ClosedLoop {
  public:
   ClosedLoop(const ClosedLoopOptions& o, StagedDirectory staged)
-      : o_(o), sc_(o.scenario), staged_(std::move(staged)), grid_(MapOptions(o)), faults_(o.faults.size()) {}
+      : o_(o), sc_(o.scenario), staged_(std::move(staged)), grid_(ClosedLoopMapOptions(o)), faults_(o.faults.size()) {}
 
   Status Init();
   Result<ClosedLoopResult> Run();

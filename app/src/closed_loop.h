@@ -22,6 +22,7 @@
 #include "asv/core/scenario.h"
 #include "asv/core/status.h"
 #include "asv/executive/command_script.h"
+#include "asv/mapping/voxel_grid.h"
 #include "asv/sim/sensor_faults.h"
 #include "asv/vision/pose_source.h"
 
@@ -113,6 +114,20 @@ struct ClosedLoopResult {
 // mission's length at its maximum speed (120 s + 4 x length / v_max, plus the
 // last command's time), generously; at most kMaxSimTimeS.
 double TimeLimitS(const ClosedLoopOptions& o);
+
+// How far past the scenario's bounds obstacles count in the closed loop's
+// distance field, metres: the bounding sphere (0.354 m) plus the largest
+// clearance a decision asks of it (the planner's, the segment constraints',
+// the stop distance) fits in it.
+inline constexpr double kDistanceClipMarginM = 1.0;
+
+// The closed loop's map: the paper's inlier-count grid, 0.10 m cubes;
+// initially free, or unknown for vision with unknown_space. The distance
+// field is clipped to the bounds widened by kDistanceClipMarginM on the sides
+// and the top (a room's walls stand just outside its bounds: only obstacles
+// inside the clip box count), not below (a ground plane at the bounds' floor
+// costs its halo above the ground only).
+mapping::VoxelGridOptions ClosedLoopMapOptions(const ClosedLoopOptions& o);
 
 Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopOptions& options);
 

@@ -42,12 +42,11 @@ Result<ScenarioMap> BuildScenarioMap(const Scenario& scenario, const ScenarioMap
     go.initial_state = mapping::CellState::kFree;  // whole map known: unobstructed space is free
     ASV_RETURN_IF_ERROR(go.Validate());
     out.grid = std::make_unique<mapping::VoxelGrid>(go);
-    // The planner never leaves the bounds: the distance field is kept inside them,
-    // and only obstacles within max_distance of them (that can be nearest to a
-    // point inside) are rasterised. This keeps the plant's 130 x 130 m ground
-    // plane from costing a halo below the ground and past the bounds.
-    go.distance_clip_min = scenario.bounds.min;
-    go.distance_clip_max = scenario.bounds.max;
+    // Only obstacles within max_distance of the bounds (that can be nearest to
+    // a point inside) are rasterised. This keeps the plant's 130 x 130 m ground
+    // plane from costing a halo far past the bounds. The field is not clipped
+    // (a clip box drops the obstacles outside it, walls just past the bounds
+    // among them).
     mapping::RasterizeOptions ro;  // obstacles only
     ro.clip_min = (scenario.bounds.min.array() - options.max_distance_m).matrix();
     ro.clip_max = (scenario.bounds.max.array() + options.max_distance_m).matrix();

@@ -103,6 +103,9 @@ struct VoxelGridOptions {
   bool update_distance_field = true;
   // The distance field is kept only for cubes whose index lies within the cubes
   // of these two corners (W, metres); elsewhere queries saturate at max_distance_m.
+  // Only obstacle cubes inside the box seed it: an obstacle outside does not
+  // count even for a query inside, so the box must reach past the queried
+  // space by the largest distance a caller relies on.
   // Non-finite (the default): everywhere. For wide scenes such as the 100 x 100 m
   // plant, clipping to the planning bounds keeps the halo of the ground plane
   // from extending below the ground and past the bounds.
