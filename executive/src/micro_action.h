@@ -40,6 +40,7 @@ struct MicroSpec {
   bool cautious = false;
   int attempts = 0;
   bool backed_off = false;  // kPlanTo: a back-off from a too-close start was flown
+  bool made_turn_room = false;  // kPlanTo: a move out of the first turn's sweep was flown
   // kHold
   double hold_s = 0.0;
   double contact_force_N = 0.0;

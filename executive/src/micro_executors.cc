@@ -7,6 +7,9 @@
 
 #include <fmt/format.h>
 
+#include "asv/core/pose.h"
+#include "turn_sweep.h"
+
 namespace asv::executive {
 
 namespace {
@@ -57,8 +60,14 @@ class HoldExecutor final : public MicroExecutor {
 //    look (ctx.look_at: the reaction controller turns the camera there and
 //    plans again), at most kMaxLooks per macro-action and not twice at the
 //    same cube (LookedAt); past those, held still
-//    for kGovernorStallS the bound lets go for the rest of the trajectory
-//    (event unknown_stall): the camera cannot see there (a climb);
+//    for kGovernorStallS the bound lets go (event unknown_stall): the camera
+//    cannot see there (a climb, mostly; or a surface too plain to map). A
+//    descent steeper than the camera sees (pitch < -camera_half_vfov_rad) is
+//    not let go: it would lower the body onto what nobody has seen. Held
+//    there, the vehicle looks and plans again instead, and a let-go bound
+//    resumes when the trajectory starts such a descent (event
+//    unknown_bound_resumed), kMaxDescentReplans times per macro-action (then
+//    descents are let go as the rest);
 //  - the clearance reaction's slow-down: while the hull's clearance on the map
 //    (estimated pose) is below the segment's md, v <= ms of that clearance (the
 //    segment-constraint rule, section 1.2; at least the cautious speed),
@@ -66,6 +75,7 @@ class HoldExecutor final : public MicroExecutor {
 constexpr double kGovernorStallS = 3.0;
 constexpr double kLookAfterS = 1.0;
 constexpr int kMaxLooks = 6;
+constexpr int kMaxDescentReplans = 2;
 constexpr double kUnknownSideMinM = 0.05;
 constexpr double kUnknownSideMaxM = 0.30;
 
@@ -93,6 +103,12 @@ bool LookedAt(const SupervisorContext& ctx, const Eigen::Vector3d& q) {
   return false;
 }
 
+// The pitch of the running trajectory's planned motion now, radians (0 at rest).
+double ReferencePitch(const SupervisorContext& ctx, SimTimeNs t) {
+  const Eigen::Vector3d v = ctx.traj->Sample(Elapsed(ctx, t)).v_W;
+  return v.norm() < 1e-3 ? 0.0 : std::atan2(v.z(), v.head<2>().norm());
+}
+
 // Returns the rate of the trajectory's clock this tick (1: not slowed).
 double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const MicroSpec& m = ctx.micros.front();
@@ -104,6 +120,14 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const double v = ctx.traj->Sample(Elapsed(ctx, t)).v_W.norm();
   double v_free = std::numeric_limits<double>::infinity();
   Eigen::Vector3d blocking = Eigen::Vector3d::Zero();
+  if (ctx.governor_released && ctx.descent_replans < kMaxDescentReplans &&
+      ReferencePitch(ctx, t) < -ctx.opt.camera_half_vfov_rad) {
+    ctx.governor_released = false;
+    ctx.governor_stall_s = 0.0;
+    ctx.log->Emit(t, "unknown_bound_resumed")
+        .Add("micro", m.name)
+        .Add("moved_m", (ctx.last_ref.p_W - ctx.governor_release_p).norm());
+  }
   if (!ctx.governor_released) {
     const double look = ctx.opt.vehicle_radius_m + v * v / (2 * a) + ctx.grid->resolution();
     const double side = std::clamp(ctx.SegmentMinDistance(t), kUnknownSideMinM, kUnknownSideMaxM);
@@ -127,8 +151,16 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   if (ctx.governor_stall_s >= kLookAfterS && static_cast<int>(ctx.looked_at.size()) < kMaxLooks && m.has_goal &&
       !LookedAt(ctx, blocking)) {
     ctx.look_at = blocking;
+  } else if (ctx.governor_stall_s >= kGovernorStallS && m.has_goal && ctx.descent_replans < kMaxDescentReplans &&
+             ReferencePitch(ctx, t) < -ctx.opt.camera_half_vfov_rad) {
+    // A descent steeper than the camera sees, held by unknown space below:
+    // not let go (it would lower the body onto what nobody has seen); look
+    // and plan again, where the planner's descent rule knows those cubes.
+    ++ctx.descent_replans;
+    ctx.look_at = blocking;
   } else if (ctx.governor_stall_s >= kGovernorStallS) {
     ctx.governor_released = true;
+    ctx.governor_release_p = ctx.last_ref.p_W;
     ctx.log->Emit(t, "unknown_stall").Add("micro", m.name).Add("held_s", ctx.governor_stall_s);
   }
   return rate;
@@ -205,7 +237,9 @@ class TrajectoryExecutor final : public MicroExecutor {
 };
 
 // Plans a path and puts the flight along it in its own place; a start closer
-// to an obstacle than the planner's clearance is backed off from first.
+// to an obstacle than the planner's clearance is backed off from first, and
+// in a map that keeps unknown space a start where the flight's first turn on
+// the spot would sweep unknown space is moved out of first (once per plan).
 class PlanToExecutor final : public MicroExecutor {
  public:
   MicroOutcome Start(SupervisorContext& ctx, SimTimeNs t) const override {
@@ -239,6 +273,28 @@ class PlanToExecutor final : public MicroExecutor {
     ctx.stats.planned_paths.push_back(*path);
     const double speed = m.cautious ? ctx.opt.speed_min_mps : ctx.opt.speed_max_mps;
     MicroSpec follow = FollowPathMicro(*path, m.goal, m.cautious, speed);
+    if (!m.made_turn_room && ctx.MapKeepsUnknown() && !follow.yaws.empty()) {
+      // The flight turns to its first heading on the spot: where that turn
+      // would sweep the body's corners through unknown space, move out of it
+      // first (straight and level, without turning), then plan again from
+      // there. Without such room the flight turns where it is.
+      const auto hit = TurnSweepUnknown(*ctx.grid, from.p, from.yaw_rad, follow.yaws.front());
+      const auto q = hit ? ctx.TurnRoomTarget(from.p, from.yaw_rad, follow.yaws.front()) : std::nullopt;
+      if (hit) {
+        ctx.log->Emit(t, "turn_room")
+            .Add("from", fmt::format("{:.2f},{:.2f},{:.2f}", from.p.x(), from.p.y(), from.p.z()))
+            .Add("to", q ? fmt::format("{:.2f},{:.2f},{:.2f}", q->x(), q->y(), q->z()) : std::string("none"))
+            .Add("unknown_at", fmt::format("{:.2f},{:.2f},{:.2f}", hit->x(), hit->y(), hit->z()))
+            .Add("turn_deg", WrapAngle(follow.yaws.front() - from.yaw_rad) * 180.0 / M_PI)
+            .Add("micro", m.name);
+      }
+      if (q) {
+        m.made_turn_room = true;
+        ctx.micros.push_front(
+            StraightMicro("back_off", ControlMode::kFreeFlight, *q, from.yaw_rad, ctx.opt.speed_min_mps));
+        return {MicroStatus::kReplaced, {}};
+      }
+    }
     ctx.in_reaction = false;
     m = follow;
     return {MicroStatus::kReplaced, {}};

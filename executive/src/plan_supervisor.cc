@@ -59,6 +59,8 @@ Status PlanSupervisorOptions::Validate() const {
     return Status::InvalidInput("unknown_max_pitch_rad must be in (0, pi/2]");
   if (!(unknown_max_descent_rad > 0 && unknown_max_descent_rad <= 1.5707963267948966))
     return Status::InvalidInput("unknown_max_descent_rad must be in (0, pi/2]");
+  if (!(camera_half_vfov_rad > 0 && camera_half_vfov_rad <= 1.5707963267948966))
+    return Status::InvalidInput("camera_half_vfov_rad must be in (0, pi/2]");
   return Status::Ok();
 }
 
@@ -225,6 +227,7 @@ void PlanSupervisor::Start(SimTimeNs /*t*/, const MacroAction& action) {
   d.ctx.micros.clear();
   d.ctx.micro_started = false;
   d.ctx.looked_at.clear();
+  d.ctx.descent_replans = 0;
   d.pending_result.reset();
   for (auto& m : ExpandMacro(action, d.ctx.Pose(), d.ctx.bounds, ExpansionFrom(d.ctx.opt))) d.ctx.micros.push_back(m);
 }
@@ -279,6 +282,7 @@ void PlanSupervisor::SetPoseDegraded(SimTimeNs t, bool reported) {
     d.pose_reported = reported;
     d.pose_reported_since = t;
   }
+  if (!reported) d.reactions.NoteGoodPose(t, d.ctx.Pose());
   d.UpdatePoseHealth(t);
 }
 

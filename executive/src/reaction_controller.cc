@@ -7,6 +7,7 @@
 
 #include "asv/core/pose.h"
 #include "asv/core/random.h"
+#include "turn_sweep.h"
 
 namespace asv::executive {
 
@@ -45,8 +46,11 @@ Status ReactionControllerOptions::Validate() const {
   ASV_RETURN_IF_ERROR(policy.Validate());
   ASV_RETURN_IF_ERROR(teleop.Validate());
   if (!(replan_time_s > 0) || !(brake_decel_mps2 > 0) || !(brake_settle_s >= 0) || !(hover_after_brake_s >= 0) ||
-      !(look_dwell_s >= 0))
-    return Status::InvalidInput("reactions: t_rp and the brake deceleration > 0, settle, hover and look times >= 0");
+      !(look_dwell_s >= 0) || !(lost_retreat_after_s >= 0) || !(lost_retreat_m >= 0) ||
+      !(lost_retreat_speed_mps > 0) || !(lost_retreat_yaw_rate > 0))
+    return Status::InvalidInput(
+        "reactions: t_rp, the brake deceleration and the retreat speed and yaw rate > 0; settle, hover, look and retreat times "
+        "and the retreat distance >= 0");
   return Status::Ok();
 }
 
@@ -162,8 +166,27 @@ QueueEdit ReactionController::LookAtUnknown(SimTimeNs t) {
       .Add("reaction", std::string("look"));
   QueueEdit e;
   e.pop_front = true;
-  e.push_front.push_back(StraightMicro("look", ControlMode::kHover, p, yaw, c.opt.speed_min_mps));
-  e.push_front.push_back(HoldMicro("look_dwell", ControlMode::kHover, options_.look_dwell_s));
+  // The turn must not sweep the body's corners through unknown space: move
+  // out of it first (straight, on the heading the vehicle has), or, where
+  // there is no room, do not turn.
+  std::optional<Eigen::Vector3d> from = p;
+  if (const auto hit = TurnSweepUnknown(*c.grid, p, c.last_ref.yaw_rad, yaw)) {
+    from = c.TurnRoomTarget(p, c.last_ref.yaw_rad, yaw);
+    c.log->Emit(t, "turn_room")
+        .Add("from", Xyz(p))
+        .Add("to", from ? Xyz(*from) : std::string("none"))
+        .Add("unknown_at", Xyz(*hit))
+        .Add("turn_deg", WrapAngle(yaw - c.last_ref.yaw_rad) * 180.0 / M_PI)
+        .Add("micro", std::string("look"));
+    if (from) {
+      e.push_front.push_back(
+          StraightMicro("back_off", ControlMode::kFreeFlight, *from, c.last_ref.yaw_rad, c.opt.speed_min_mps));
+    }
+  }
+  if (from) {
+    e.push_front.push_back(StraightMicro("look", ControlMode::kHover, *from, yaw, c.opt.speed_min_mps));
+    e.push_front.push_back(HoldMicro("look_dwell", ControlMode::kHover, options_.look_dwell_s));
+  }
   if (!c.FrontIsEscapeBeforePlan()) e.push_front.push_back(PlanToMicro(m.goal, m.cautious));
   return e;
 }
@@ -320,15 +343,96 @@ void ReactionController::OnPoseDegraded(SimTimeNs t, bool teleop) {
 
 void ReactionController::StepPoseHold(SimTimeNs t) {
   SupervisorContext& c = *ctx_;
+  const double dt = hovering_ ? std::max(0.0, NsToSeconds(t - hold_step_t_)) : 0.0;
+  hold_step_t_ = t;
   if (!hovering_ && t >= brake_end_) {
     // Hover where the vehicle stopped (the estimate it was last given).
     c.hold_pose = c.Pose();
     c.RequestMode(t, ControlMode::kHover);
     hovering_ = true;
+    hover_since_ = t;
+    retreat_tried_ = false;
+    retreat_to_.reset();
   }
-  c.SendHold(0.0);
-  c.last_ref.v_W.setZero();
-  c.last_ref.a_W.setZero();
+  if (hovering_ && !retreat_tried_ && options_.lost_retreat_after_s > 0 &&
+      NsToSeconds(t - hover_since_) >= options_.lost_retreat_after_s) {
+    retreat_tried_ = true;
+    std::string why = "none";
+    retreat_to_ = RetreatTarget(&why);
+    c.log->Emit(t, "pose_lost_retreat")
+        .Add("from", Xyz(c.hold_pose.p))
+        .Add("to", retreat_to_ ? Xyz(retreat_to_->p) : std::string("none"))
+        .Add("turn_deg", retreat_to_ ? WrapAngle(retreat_to_->yaw_rad - c.hold_pose.yaw_rad) * 180.0 / M_PI : 0.0)
+        .Add("reaction", why)
+        .Add("lost_s", NsToSeconds(t - hover_since_));
+  }
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  double yaw_rate = 0.0;
+  if (retreat_to_) {
+    // Creep the held pose towards the end (the reference carries the rates).
+    const Eigen::Vector3d d = retreat_to_->p - c.hold_pose.p;
+    const double step = options_.lost_retreat_speed_mps * dt;
+    if (d.norm() <= step) {
+      c.hold_pose.p = retreat_to_->p;
+    } else {
+      c.hold_pose.p += d.normalized() * step;
+      v = d.normalized() * options_.lost_retreat_speed_mps;
+    }
+    const double dyaw = WrapAngle(retreat_to_->yaw_rad - c.hold_pose.yaw_rad);
+    const double ystep = options_.lost_retreat_yaw_rate * dt;
+    if (std::abs(dyaw) <= ystep) {
+      c.hold_pose.yaw_rad = retreat_to_->yaw_rad;
+    } else {
+      c.hold_pose.yaw_rad = WrapAngle(c.hold_pose.yaw_rad + std::copysign(ystep, dyaw));
+      yaw_rate = std::copysign(options_.lost_retreat_yaw_rate, dyaw);
+    }
+    if (v.isZero() && yaw_rate == 0.0) retreat_to_.reset();
+  }
+  if (v.isZero() && yaw_rate == 0.0) {
+    c.SendHold(0.0);
+  } else {
+    Reference r;
+    r.p_W = c.hold_pose.p;
+    r.v_W = v;
+    r.yaw_rad = c.hold_pose.yaw_rad;
+    r.yaw_rate = yaw_rate;
+    c.vehicle->SendReference(r);
+    c.have_ref = true;
+  }
+  c.last_ref = Reference{};
+  c.last_ref.p_W = c.hold_pose.p;
+  c.last_ref.yaw_rad = c.hold_pose.yaw_rad;
+}
+
+void ReactionController::NoteGoodPose(SimTimeNs t, const Waypoint& pose) {
+  good_views_.emplace_back(t, pose);
+  while (good_views_.size() > 1 && NsToSeconds(t - good_views_.front().first) > kGoodViewsS) good_views_.pop_front();
+}
+
+std::optional<Waypoint> ReactionController::RetreatTarget(std::string* why) const {
+  const SupervisorContext& c = *ctx_;
+  const Waypoint& h = c.hold_pose;
+  if (!good_views_.empty() &&
+      std::abs(WrapAngle(good_views_.front().second.yaw_rad - h.yaw_rad)) > 5.0 * M_PI / 180.0) {
+    const Waypoint& g = good_views_.front().second;
+    const bool go_back = (g.p - h.p).norm() <= options_.lost_retreat_m && c.bounds.Contains(g.p) &&
+                         c.checker->StateValid(g.p) && c.BackOffSegmentClear(h.p, g.p);
+    const Eigen::Vector3d at = go_back ? g.p : h.p;
+    if (!TurnSweepUnknown(*c.grid, at, h.yaw_rad, g.yaw_rad)) {
+      *why = "turn_back";
+      return Waypoint{at, g.yaw_rad};
+    }
+  }
+  if (!(options_.lost_retreat_m > 0)) return std::nullopt;
+  const Eigen::Vector3d back(-std::cos(h.yaw_rad), -std::sin(h.yaw_rad), 0.0);
+  for (const double f : {1.0, 0.75, 0.5, 0.25}) {
+    const Eigen::Vector3d q = h.p + back * (f * options_.lost_retreat_m);
+    if (c.bounds.Contains(q) && c.checker->StateValid(q) && c.BackOffSegmentClear(h.p, q)) {
+      *why = "back_away";
+      return Waypoint{q, h.yaw_rad};
+    }
+  }
+  return std::nullopt;
 }
 
 void ReactionController::OnPoseRecovered(SimTimeNs t, bool has_action) {

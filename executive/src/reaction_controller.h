@@ -10,7 +10,9 @@
 // World frame W, metres, seconds, radians.
 #pragma once
 
+#include <deque>
 #include <optional>
+#include <utility>
 #include <string>
 
 #include <Eigen/Core>
@@ -35,6 +37,24 @@ struct ReactionControllerOptions {
   double brake_settle_s = 0.5;    // allowed beyond v / brake_decel to come to rest
   double hover_after_brake_s = 0.5;
   double look_dwell_s = 1.0;  // hover facing unknown space so the camera maps it
+  // A pose that stays degraded while the vehicle hovers (the odometry cannot
+  // track: the camera faces a surface too near, too plain or too far to
+  // match, and hovering does not change the view): after
+  // lost_retreat_after_s of hover the vehicle goes back to the view it last
+  // tracked, on the inertial estimate, once per hold (event
+  // pose_lost_retreat): where its heading differs from the good view's (see
+  // NoteGoodPose) by more than 5 degrees it turns back to it (where that turn
+  // sweeps no unknown space, TurnSweepUnknown), flying back to that view's
+  // position too when it lies within lost_retreat_m along a way
+  // BackOffSegmentClear accepts; otherwise it backs away without turning, against its heading,
+  // by up to lost_retreat_m (the longest of 1, 3/4, 1/2, 1/4 of it that the
+  // planner accepts as a state, along a way BackOffSegmentClear accepts). It
+  // moves at lost_retreat_speed_mps and turns at lost_retreat_yaw_rate.
+  // lost_retreat_after_s = 0: never.
+  double lost_retreat_after_s = 3.0;
+  double lost_retreat_m = 0.5;
+  double lost_retreat_speed_mps = 0.05;
+  double lost_retreat_yaw_rate = 0.25;  // rad/s
   TelemanOptions teleop;
   Status Validate() const;
 };
@@ -59,7 +79,11 @@ class ReactionController {
   // it: space beside the path stays unknown until it is faced), hovers for
   // look_dwell_s while the map takes the frames in, and plans to the goal
   // again from rest (an interrupted escape is dropped: its plan to the goal
-  // follows). Event unknown_ahead with reaction "look". Precondition:
+  // follows). Where the turn would sweep the body's corners through unknown
+  // space (TurnSweepUnknown) the vehicle first moves straight out of it
+  // (SupervisorContext::TurnRoomTarget; event turn_room), and without such
+  // room it does not turn (only plans again). Event unknown_ahead with
+  // reaction "look". Precondition:
   // ctx.look_at is set and a monitored trajectory to a goal is the front.
   QueueEdit LookAtUnknown(SimTimeNs t);
 
@@ -69,7 +93,14 @@ class ReactionController {
   // teleoperation are left alone (event pose_degraded with the reaction).
   void OnPoseDegraded(SimTimeNs t, bool teleop);
   bool pose_hold() const { return pose_hold_; }
-  // One tick of the hold: brake until the brake time is over, then hover.
+  // A frame at t whose pose is good, with the estimate `pose`: the views of
+  // the last kGoodViewsS of good frames are kept, and the oldest of them is
+  // the view to go back to when the pose is later lost for long (the last
+  // good frames were already turning or moving away from what it tracked).
+  static constexpr double kGoodViewsS = 2.0;
+  void NoteGoodPose(SimTimeNs t, const Waypoint& pose);
+  // One tick of the hold: brake until the brake time is over, then hover
+  // (backing away when the pose stays lost, see lost_retreat_after_s).
   void StepPoseHold(SimTimeNs t);
   // Recovery: resume from where the vehicle is (a monitored flight to a goal
   // is planned again, an interrupted escape is dropped, another trajectory
@@ -108,6 +139,14 @@ class ReactionController {
   bool pose_hold_ = false;
   bool hovering_ = false;
   SimTimeNs brake_end_ = 0;
+  SimTimeNs hover_since_ = 0;
+  SimTimeNs hold_step_t_ = 0;
+  bool retreat_tried_ = false;
+  std::optional<Waypoint> retreat_to_;  // the retreat's end while it is flown
+  std::deque<std::pair<SimTimeNs, Waypoint>> good_views_;  // (t, estimate) of recent good frames
+  // Where to retreat to from the hold pose (see lost_retreat_after_s) and
+  // why ("turn_back" or "back_away").
+  std::optional<Waypoint> RetreatTarget(std::string* why) const;
 };
 
 }  // namespace asv::executive

@@ -6,12 +6,16 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "asv/core/pose.h"
+#include "asv/core/vehicle_body.h"
 #include "asv/executive/plan_supervisor.h"
 #include "asv/mapping/voxel_grid.h"
+#include "reaction_controller.h"
 
 namespace asv::executive {
 namespace {
@@ -340,6 +344,131 @@ TEST(ClearanceReaction, SlowsDownWhenTheHullClearanceFallsBelowMd) {
   ASSERT_TRUE(f.result.has_value());
   EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
   EXPECT_EQ(f.Count("obstacle_on_path"), 0);
+}
+
+// Whether any of a cube's points (a 5^3 grid inside it) lies in the body's box at the vehicle's pose.
+bool HullMeetsCube(const VehicleState& s, const Eigen::Vector3d& lo, double edge) {
+  const Eigen::Vector3d half = 0.5 * VehicleBodySize();
+  for (int i = 0; i < 125; ++i) {
+    const Eigen::Vector3d q = lo + edge * Eigen::Vector3d(0.1 + 0.2 * (i % 5), 0.1 + 0.2 * (i / 5 % 5), 0.1 + 0.2 * (i / 25));
+    const Eigen::Vector3d b = s.T_W_B.inverse() * q;
+    if ((b.cwiseAbs() - half).maxCoeff() < 0) return true;
+  }
+  return false;
+}
+
+// The flight north turns 90 degrees left on the spot first. One cube behind
+// its right side, beyond the box but within its corners' reach, was never
+// observed: the vehicle moves out of the turn's sweep (event turn_room) before
+// turning, and its hull never enters that cube. With the cube observed the
+// same flight turns where it stands.
+TEST(TurnRoom, TurnsOnlyWhereTheSweepIsObserved) {
+  for (const bool unknown_cube : {true, false}) {
+    const Eigen::Vector3d start(1.05, 2.05, 1.05), cube_lo(1.3, 1.8, 1.0);
+    Flight f(true, start, {1.05, 3.5, 1.05});
+    Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+    if (unknown_cube) f.grid.SetState(cube_lo + Eigen::Vector3d::Constant(0.05), mapping::CellState::kUnknown);
+    f.Start();
+    bool entered = false;
+    for (; f.t < SecondsToNs(60) && !f.result; f.t += kTick) {
+      f.result = f.ps->Step(f.t);
+      entered = entered || HullMeetsCube(f.vehicle.State(), cube_lo, 0.1);
+    }
+    ASSERT_TRUE(f.result.has_value());
+    EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+    if (unknown_cube) {
+      EXPECT_GE(f.Count("turn_room"), 1);
+      EXPECT_FALSE(entered);
+    } else {
+      EXPECT_EQ(f.Count("turn_room"), 0);
+      EXPECT_TRUE(entered);  // the turn on the spot sweeps it
+    }
+  }
+}
+
+// The pose stays lost while the vehicle hovers (the odometry cannot track
+// what the camera faces): after lost_retreat_after_s of hover it backs away
+// against its heading by lost_retreat_m, without turning, once. Where the
+// space behind it was never observed it stays where it is.
+TEST(PoseLoss, BacksAwayWithoutTurningWhenThePoseStaysLost) {
+  for (const bool behind_observed : {true, false}) {
+    Flight f(true, {1.5, 2, 1}, {6, 2, 1});
+    if (behind_observed) {
+      Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+    } else {
+      Fill(&f.grid, {1.25, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+    }
+    f.Start();
+    std::optional<Eigen::Vector3d> held;
+    double yaw_min = 1e9, yaw_max = -1e9;
+    f.Run(SecondsToNs(20), [&](SimTimeNs t) {
+      const bool lost = t > SecondsToNs(4);
+      f.ps->SetPoseDegraded(t, lost);
+      if (lost && !held && f.Count("pose_degraded") > 0 && f.vehicle.State().v_W.norm() < 1e-6) held = f.p();
+      if (held) {
+        yaw_min = std::min(yaw_min, YawOf(f.vehicle.State().T_W_B));
+        yaw_max = std::max(yaw_max, YawOf(f.vehicle.State().T_W_B));
+      }
+    });
+    ASSERT_TRUE(held.has_value());
+    EXPECT_EQ(f.Count("pose_lost_retreat"), 1);
+    EXPECT_LT(yaw_max - yaw_min, 1e-9);
+    const double moved_x = f.p().x() - held->x();
+    if (behind_observed) {
+      EXPECT_NEAR(moved_x, -ReactionControllerOptions{}.lost_retreat_m, 0.02);
+    } else {
+      EXPECT_NEAR(moved_x, 0.0, 1e-6);
+    }
+    EXPECT_NEAR(f.p().y(), held->y(), 1e-6);
+  }
+}
+
+// Two cubes on a level flight's line that no look can map (the map is never
+// updated): held still before the first, after its looks the bound lets go,
+// for the rest of the level flight (the camera faces where it goes), so it
+// is not held again before the second; a let-go bound resumes only on a
+// descent steeper than the camera sees.
+TEST(UnknownSpace, ALevelLetGoStaysLetGo) {
+  Flight f(true, {1, 2, 1}, {7, 2, 1});
+  Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+  for (const double x : {3.05, 5.05}) f.grid.SetState({x, 2.05, 1.05}, mapping::CellState::kUnknown);
+  f.Start();
+  f.Run(SecondsToNs(150));
+  ASSERT_TRUE(f.result.has_value());
+  EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+  EXPECT_EQ(f.Count("unknown_bound_resumed"), 0);
+  EXPECT_EQ(f.Count("unknown_stall"), 1);
+}
+
+// The pose is lost halfway through the first turn on the spot (the camera
+// turned to a view the odometry cannot track): after lost_retreat_after_s of
+// hover the vehicle turns back to the heading of the good frames' view (the
+// oldest of the last kGoodViewsS of good frames: the last good ones were
+// turning away already).
+TEST(PoseLoss, TurnsBackToTheLastTrackedView) {
+  Flight f(true, {1.5, 2, 1}, {1.5, 3.5, 1});
+  Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+  f.Start();
+  bool lost = false;
+  std::vector<std::pair<double, double>> good;  // (t, yaw) of good frames
+  f.Run(SecondsToNs(20), [&](SimTimeNs t) {
+    const double yaw = YawOf(f.vehicle.State().T_W_B);
+    lost = lost || yaw > 40.0 * M_PI / 180.0;
+    if (!lost) good.emplace_back(NsToSeconds(t), yaw);
+    f.ps->SetPoseDegraded(t, lost);
+  });
+  ASSERT_TRUE(lost);
+  ASSERT_FALSE(good.empty());
+  double view_yaw = good.back().second;
+  for (const auto& [t, yaw] : good) {
+    if (good.back().first - t <= ReactionController::kGoodViewsS + 1e-9) {
+      view_yaw = yaw;
+      break;
+    }
+  }
+  EXPECT_EQ(f.Count("pose_lost_retreat"), 1);
+  EXPECT_NEAR(YawOf(f.vehicle.State().T_W_B), view_yaw, 1e-6);
+  EXPECT_LT(view_yaw, good.back().second - 5.0 * M_PI / 180.0);  // turned back, not only stopped
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "asv/core/vehicle_body.h"
 #include "asv/planning/refine_rrt.h"
 #include "asv/planning/stop_condition.h"
+#include "turn_sweep.h"
 
 namespace asv::executive {
 
@@ -222,6 +223,29 @@ std::optional<Eigen::Vector3d> SupervisorContext::BackOffTarget(const Eigen::Vec
   });
 }
 
+std::optional<Eigen::Vector3d> SupervisorContext::TurnRoomTarget(const Eigen::Vector3d& p, double yaw_from,
+                                                                double yaw_to) const {
+  const double step = grid->resolution();
+  const int n = static_cast<int>(std::round(kBackOffMaxM / step));
+  // Level points only (a climb just flown is not given back), nearest first;
+  // ties in a fixed order (the lattice's), so the choice is deterministic.
+  std::vector<Eigen::Vector3d> offsets;
+  for (int y = -n; y <= n; ++y)
+    for (int x = -n; x <= n; ++x) {
+      const Eigen::Vector3d off = Eigen::Vector3d(x, y, 0) * step;
+      if (off.squaredNorm() > 0 && off.norm() <= kBackOffMaxM + 1e-12) offsets.push_back(off);
+    }
+  std::stable_sort(offsets.begin(), offsets.end(),
+                   [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.norm() < b.norm(); });
+  for (const auto& off : offsets) {
+    const Eigen::Vector3d q = p + off;
+    if (bounds.Contains(q) && checker->StateValid(q) && BackOffSegmentClear(p, q) &&
+        !TurnSweepUnknown(*grid, q, yaw_from, yaw_to))
+      return q;
+  }
+  return std::nullopt;
+}
+
 bool SupervisorContext::FrontIsEscapeBeforePlan() const {
   return !micros.empty() && micros.front().name == "escape" && micros.size() > 1 &&
          micros[1].kind == MicroKind::kPlanTo;
@@ -294,10 +318,23 @@ double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double s
   const double h = 0.5 * grid->resolution();
   const Eigen::Vector3d origin = traj_path.empty() ? last_ref.p_W : traj_path.front().p;
   Eigen::Vector3d a = last_ref.p_W;
+  double yaw_a = last_ref.yaw_rad;
   double s0 = 0.0;
   for (size_t i = static_cast<size_t>(TrajectorySegment(t)) + 1; i < knots.size() && s0 <= look_m; ++i) {
     const Eigen::Vector3d b = knots[i];
     const double len = (b - a).norm();
+    const int seg = static_cast<int>(i) - 1;
+    const double yaw_b = traj->Sample(traj->SegmentStartTime(seg) + traj->SegmentDuration(seg)).yaw_rad;
+    // A turn on the spot (not the one where the trajectory began, which the
+    // plan checked): the vehicle stops before it when the turn would sweep
+    // unknown space.
+    if (len < 1e-3 && (b - origin).norm() >= 1e-3) {
+      if (auto u = TurnSweepUnknown(*grid, b, yaw_a, yaw_b)) {
+        if (blocking) *blocking = *u;
+        return s0;
+      }
+    }
+    yaw_a = yaw_b;
     const Eigen::Vector3d dir = len > 1e-9 ? Eigen::Vector3d((b - a) / len) : Eigen::Vector3d::Zero();
     const int n = std::max(1, static_cast<int>(std::ceil(len / h)));
     for (int k = 1; k <= n && len > 1e-9; ++k) {

@@ -82,15 +82,18 @@ struct SupervisorContext {
   std::uint64_t query = 0;  // counter of seeded planning queries
   bool in_reaction = false;
   // Speed bound of the running trajectory (StepGoverned): the time of the
-  // previous tick, how long it has been held still, and whether it was let go.
+  // previous tick, how long it has been held still, and whether it was let go
+  // (and where).
   SimTimeNs governor_t = -1;
   double governor_stall_s = 0.0;
   bool governor_released = false;
+  Eigen::Vector3d governor_release_p = Eigen::Vector3d::Zero();
   // The look reaction (ReactionController::LookAtUnknown): where the governor
   // was held by unknown space it wants the camera to look, and the points the
   // running macro-action has looked at (their count is its number of looks).
   std::optional<Eigen::Vector3d> look_at;
   std::vector<Eigen::Vector3d> looked_at;
+  int descent_replans = 0;  // descents held by unknown space planned again (this macro-action)
   bool clearance_low = false;  // the hull's clearance is below the segment's md
 
   VehicleState State() const { return vehicle->State(); }
@@ -135,6 +138,15 @@ struct SupervisorContext {
   static constexpr double kBackOffMaxM = 0.5;
   std::optional<Eigen::Vector3d> BackOffTarget(const Eigen::Vector3d& p) const;
   bool BackOffSegmentClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const;
+  // Where to move before a turn on the spot from yaw_from to yaw_to whose sweep
+  // at p meets unknown space (TurnSweepUnknown, turn_sweep.h): the nearest
+  // level point, on a lattice of a cube's step within kBackOffMaxM searched
+  // nearest first, that the planner accepts, that is reachable from p in a
+  // straight line flown without turning (BackOffSegmentClear) and where the
+  // same turn sweeps no unknown cube. nullopt when no such point exists.
+  // Cost: up to 80 points, each a validity query, a segment check and a
+  // sweep (TurnSweepUnknown's cost).
+  std::optional<Eigen::Vector3d> TurnRoomTarget(const Eigen::Vector3d& p, double yaw_from, double yaw_to) const;
   // The front micro is an escape with the plan to the goal queued after it.
   bool FrontIsEscapeBeforePlan() const;
   // Index of the running trajectory's segment at the current time.

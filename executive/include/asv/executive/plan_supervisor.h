@@ -116,6 +116,10 @@ struct PlanSupervisorOptions {
   // space it has not seen (an object's top seen only from the side) is never
   // planned. pi/2: no limit.
   double unknown_max_descent_rad = 0.17453292519943295;
+  // Half the forward camera's vertical field of view, radians (the default
+  // rig's 16.6 degrees): the speed bound is not let go on a descent steeper
+  // than this (the camera does not see where the body goes).
+  double camera_half_vfov_rad = 0.28972;
   double pose_recover_dwell_s = 1.0;
   std::uint64_t seed = 1;
   Status Validate() const;

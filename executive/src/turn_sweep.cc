@@ -1,0 +1,56 @@
+#include "turn_sweep.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "asv/core/pose.h"
+#include "asv/core/vehicle_body.h"
+
+namespace asv::executive {
+
+std::optional<Eigen::Vector3d> TurnSweepUnknown(const mapping::VoxelGrid& grid, const Eigen::Vector3d& p_W,
+                                                double yaw_from, double yaw_to) {
+  const double turn = WrapAngle(yaw_to - yaw_from);
+  if (!(std::abs(turn) >= 1e-3)) return std::nullopt;
+  const Eigen::Vector3d body = VehicleBodySize();
+  const double hx = 0.5 * body.x(), hy = 0.5 * body.y();
+  const double h = 0.5 * grid.resolution();
+  // Strictly inside the body's height (a cube touching only its top or bottom face is not in the way).
+  const double half_z = 0.5 * body.z() - 1e-3;
+  const int nz = std::max(1, static_cast<int>(std::ceil(half_z / h)));
+  const int nx = std::max(1, static_cast<int>(std::ceil(2 * hx / h)));
+  const int ny = std::max(1, static_cast<int>(std::ceil(2 * hy / h)));
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / 0.1)));
+  const double c0 = std::cos(yaw_from), s0 = std::sin(yaw_from);
+  auto inside_start = [&](const Eigen::Vector2d& d) {
+    const double u = c0 * d.x() + s0 * d.y(), v = -s0 * d.x() + c0 * d.y();
+    return std::abs(u) <= hx + kTurnSweepToleranceM && std::abs(v) <= hy + kTurnSweepToleranceM;
+  };
+  // The outline in the body frame: the four sides, every half cube.
+  auto outline = [&](int i) -> Eigen::Vector2d {
+    if (i < nx) return {-hx + 2 * hx * i / nx, -hy};
+    i -= nx;
+    if (i < ny) return {hx, -hy + 2 * hy * i / ny};
+    i -= ny;
+    if (i < nx) return {hx - 2 * hx * i / nx, hy};
+    i -= nx;
+    return {-hx, hy - 2 * hy * i / ny};
+  };
+  const int n_outline = 2 * (nx + ny);
+  for (int k = 1; k <= steps; ++k) {
+    const double yaw = yaw_from + turn * k / steps;
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    for (int i = 0; i < n_outline; ++i) {
+      const Eigen::Vector2d b = outline(i);
+      const Eigen::Vector2d d(c * b.x() - s * b.y(), s * b.x() + c * b.y());
+      if (inside_start(d)) continue;
+      for (int iz = -nz; iz <= nz; ++iz) {
+        const Eigen::Vector3d q(p_W.x() + d.x(), p_W.y() + d.y(), p_W.z() + half_z * iz / nz);
+        if (grid.StateAt(q) == mapping::CellState::kUnknown) return q;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace asv::executive
