@@ -8,8 +8,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -71,14 +73,20 @@ TEST_F(ReplayKitti, MapBtLoadsInOctoMapWithObstaclesAtThePointsAndFreeSpaceBefor
   // max_range of its frame's camera origin.
   const std::vector<Eigen::Vector3d> cloud = ReadAsciiPcd(*out_ / "cloud.pcd");
   ASSERT_EQ(summary_->cloud_counts.size(), summary_->camera_origins_W.size());
+  // ray_end[j]: inserted[j] is the first point of its frame in its cube, the
+  // one the grid casts that cube's ray to (one ray per end cube and frame).
   std::vector<Eigen::Vector3d> inserted, origins;
+  std::vector<bool> ray_end;
   std::size_t k = 0;
   for (std::size_t f = 0; f < summary_->cloud_counts.size(); ++f) {
+    std::set<std::tuple<long, long, long>> end_cubes;
     for (int i = 0; i < summary_->cloud_counts[f]; ++i, ++k) {
       ASSERT_LT(k, cloud.size());
       if ((cloud[k] - summary_->camera_origins_W[f]).norm() > max_range) continue;
       inserted.push_back(cloud[k]);
       origins.push_back(summary_->camera_origins_W[f]);
+      const Eigen::Vector3d c = (cloud[k] / res).array().floor();
+      ray_end.push_back(end_cubes.emplace(std::lround(c.x()), std::lround(c.y()), std::lround(c.z())).second);
     }
   }
   EXPECT_EQ(k, cloud.size());
@@ -105,12 +113,14 @@ TEST_F(ReplayKitti, MapBtLoadsInOctoMapWithObstaclesAtThePointsAndFreeSpaceBefor
   }
   EXPECT_GT(occupied, 100u);
 
-  // Between the camera and each point (the ray's midpoint, for points at
+  // Between the camera and each ray's end (the ray's midpoint, for ends at
   // least 1 m away) the map is observed; it is free unless another point's
-  // obstacle cube lies there (rays never clear obstacle cubes).
+  // obstacle cube lies there (rays never clear obstacle cubes). A second point
+  // in an end cube has no ray of its own: its midpoint may lie beside the
+  // cast ray's cubes.
   std::size_t samples = 0, unknown = 0, free = 0;
   for (std::size_t i = 0; i < inserted.size(); ++i) {
-    if ((inserted[i] - origins[i]).norm() < 1.0) continue;
+    if (!ray_end[i] || (inserted[i] - origins[i]).norm() < 1.0) continue;
     const Eigen::Vector3d q = 0.5 * (inserted[i] + origins[i]);
     const octomap::OcTreeNode* node = tree.search(q.x(), q.y(), q.z());
     ++samples;

@@ -1,7 +1,9 @@
 // Lucas-Kanade refinement of circular matches (see lk_refinement.h).
 #include "lk_refinement.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <opencv2/video/tracking.hpp>
 
@@ -27,13 +29,88 @@ void Track(const LkImage& from, const cv::Mat& to, const std::vector<cv::Point2f
   }
 }
 
+// The window rows y - h .. y + h of `m` at fractional row y (each blended from
+// its two nearest integer rows) over the integer columns [c0, c0 + len).
+// Precondition: rows floor(y) - h .. floor(y) + h + 1 and the columns exist.
+void BlendRows(const cv::Mat& m, float y, int h, int c0, int len, std::vector<float>* out) {
+  const int y0 = static_cast<int>(std::floor(y));
+  const float a = y - static_cast<float>(y0);
+  out->resize(static_cast<std::size_t>((2 * h + 1) * len));
+  float* o = out->data();
+  for (int r = -h; r <= h; ++r) {
+    const std::uint8_t* p0 = m.ptr<std::uint8_t>(y0 + r) + c0;
+    const std::uint8_t* p1 = m.ptr<std::uint8_t>(y0 + r + 1) + c0;
+    for (int c = 0; c < len; ++c) *o++ = (1.0f - a) * p0[c] + a * p1[c];
+  }
+}
+
+// Linear interpolation of a blended row at column offset x (from its c0).
+inline float At(const float* row, float x) {
+  const int i = static_cast<int>(std::floor(x));
+  const float a = x - static_cast<float>(i);
+  return (1.0f - a) * row[i] + a * row[i + 1];
+}
+
+// 1D Lucas-Kanade (inverse compositional): the window around p in `from`
+// along row p.y of `to`, from column *u_to. False when a window would leave
+// the image, the window has no horizontal gradient, or the result is more
+// than max_shift_px from the start.
+bool TrackAlongRow(const cv::Mat& from, const cv::Mat& to, cv::Point2f p, float* u_to,
+                   const LkRefinementOptions& o) {
+  const int h = o.window_px / 2;
+  const int reach = static_cast<int>(std::ceil(o.max_shift_px)) + 2;  // search slack, pixels
+  const float u0 = *u_to;
+  const int y0 = static_cast<int>(std::floor(p.y));
+  const int cf = static_cast<int>(std::floor(p.x)) - h - 2, lf = 2 * h + 5;
+  const int ct = static_cast<int>(std::floor(u0)) - h - reach - 1, lt = 2 * h + 2 * reach + 4;
+  if (y0 - h < 0 || y0 + h + 1 >= from.rows || cf < 0 || cf + lf > from.cols || ct < 0 ||
+      ct + lt > to.cols) {
+    return false;
+  }
+  std::vector<float> src, dst;
+  BlendRows(from, p.y, h, cf, lf, &src);
+  BlendRows(to, p.y, h, ct, lt, &dst);
+  const int n = 2 * h + 1;
+  std::vector<float> t(static_cast<std::size_t>(n * n)), tx(t.size());
+  double hessian = 0.0;
+  for (int r = 0; r < n; ++r) {
+    const float* row = src.data() + r * lf;
+    for (int c = 0; c < n; ++c) {
+      const float x = p.x - static_cast<float>(cf) + static_cast<float>(c - h);
+      const int k = r * n + c;
+      t[k] = At(row, x);
+      tx[k] = 0.5f * (At(row, x + 1.0f) - At(row, x - 1.0f));
+      hessian += static_cast<double>(tx[k]) * tx[k];
+    }
+  }
+  if (!(hessian > 1e-6)) return false;
+  float u = u0;
+  for (int it = 0; it < o.max_iterations; ++it) {
+    if (std::abs(u - u0) > static_cast<float>(reach - 1)) return false;
+    double e = 0.0;
+    for (int r = 0; r < n; ++r) {
+      const float* row = dst.data() + r * lt;
+      for (int c = 0; c < n; ++c) {
+        e += static_cast<double>(tx[r * n + c]) *
+             (At(row, u - static_cast<float>(ct) + static_cast<float>(c - h)) - t[r * n + c]);
+      }
+    }
+    const float du = static_cast<float>(e / hessian);
+    u -= du;
+    if (std::abs(du) < o.epsilon_px) break;
+  }
+  if (!(std::abs(u - u0) <= o.max_shift_px)) return false;
+  *u_to = u;
+  return true;
+}
+
 cv::Point2f ToCv(const Eigen::Vector2d& v) { return {static_cast<float>(v.x()), static_cast<float>(v.y())}; }
 
 }  // namespace
 
 Status LkRefinementOptions::Validate() const {
   if (window_px < 3 || window_px % 2 == 0) return Status::InvalidInput("lk: window_px must be odd and >= 3");
-  if (max_iterations < 1 || !(epsilon_px > 0) || !(max_shift_px > 0) || !(max_row_error_px > 0)) {
+  if (max_iterations < 1 || !(epsilon_px > 0) || !(max_shift_px > 0)) {
     return Status::InvalidInput("lk: iterations >= 1 and positive tolerances required");
   }
   return Status::Ok();
@@ -51,36 +128,29 @@ void RefineQuadsLk(const LkImage& kf_left, const cv::Mat& kf_right, const LkImag
   ASV_CHECK(o.Validate().ok(), o.Validate().message());
   const std::size_t n = quads->size();
   if (n == 0) return;
-  std::vector<cv::Point2f> start(n), right_prev(n), left_cur(n);
+  std::vector<cv::Point2f> start(n), left_cur(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const QuadMatch& q = (*quads)[i];
-    start[i] = ToCv(q.left_prev);
-    right_prev[i] = ToCv(q.right_prev);
-    left_cur[i] = ToCv(q.left_cur);
+    start[i] = ToCv((*quads)[i].left_prev);
+    left_cur[i] = ToCv((*quads)[i].left_cur);
   }
-  std::vector<bool> ok_rp, ok_lc, ok_rc;
-  Track(kf_left, kf_right, start, &right_prev, o, &ok_rp);
+  std::vector<bool> ok_lc;
   Track(kf_left, cur_left.image, start, &left_cur, o, &ok_lc);
-  std::vector<cv::Point2f> right_cur(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const QuadMatch& q = (*quads)[i];
-    // The current right guess keeps the descriptor disparity from the refined left.
-    right_cur[i] = cv::Point2f(left_cur[i].x - static_cast<float>(q.disparity_cur_px), left_cur[i].y);
-  }
-  Track(cur_left, cur_right, left_cur, &right_cur, o, &ok_rc);
   std::size_t w = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!ok_rp[i] || !ok_lc[i] || !ok_rc[i]) continue;
-    if (std::abs(right_prev[i].y - start[i].y) > o.max_row_error_px ||
-        std::abs(right_cur[i].y - left_cur[i].y) > o.max_row_error_px) {
+    if (!ok_lc[i]) continue;
+    QuadMatch q = (*quads)[i];
+    // The current right guess keeps the descriptor disparity from the refined left.
+    float u_rp = static_cast<float>(q.right_prev.x());
+    float u_rc = left_cur[i].x - static_cast<float>(q.disparity_cur_px);
+    if (!TrackAlongRow(kf_left.image, kf_right, start[i], &u_rp, o) ||
+        !TrackAlongRow(cur_left.image, cur_right, left_cur[i], &u_rc, o)) {
       continue;
     }
-    QuadMatch q = (*quads)[i];
-    q.disparity_prev_px = q.left_prev.x() - right_prev[i].x;
-    q.right_prev = Eigen::Vector2d(right_prev[i].x, q.left_prev.y());
+    q.disparity_prev_px = q.left_prev.x() - u_rp;
+    q.right_prev = Eigen::Vector2d(u_rp, q.left_prev.y());
     q.left_cur = Eigen::Vector2d(left_cur[i].x, left_cur[i].y);
-    q.disparity_cur_px = left_cur[i].x - right_cur[i].x;
-    q.right_cur = Eigen::Vector2d(right_cur[i].x, left_cur[i].y);
+    q.disparity_cur_px = left_cur[i].x - u_rc;
+    q.right_cur = Eigen::Vector2d(u_rc, left_cur[i].y);
     if (q.disparity_prev_px <= 0.0 || q.disparity_cur_px <= 0.0) continue;
     (*quads)[w++] = q;
   }

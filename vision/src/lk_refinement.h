@@ -4,6 +4,11 @@
 // "vision: figures moved from headers", has what that cost). Each leg of a QuadMatch is refined from the keyframe's
 // left feature position: keyframe left -> keyframe right (the disparity of the
 // point), keyframe left -> current left, current left -> current right.
+// The temporal leg is a 2D translation (OpenCV's pyramidal LK, one level); the
+// two stereo legs are 1D, along the rectified row: a free vertical shift lets
+// a window on a slanted surface (a road, a floor), whose disparity changes
+// across the window's rows, slide off the row, so a 2D stereo leg loses those
+// matches or returns them with a biased disparity.
 //
 // Pixels as in features.h; the images are the rectified CV_8UC1 pairs the
 // features came from.
@@ -26,9 +31,6 @@ struct LkRefinementOptions {
   // (pixels); farther, the descriptor match and LK disagree and the quad is
   // dropped.
   double max_shift_px = 1.0;
-  // Stereo legs: the refined right position must stay this close to the left
-  // row (pixels; rectified images).
-  double max_row_error_px = 0.5;
   Status Validate() const;
 };
 
@@ -40,7 +42,8 @@ struct LkImage {
 };
 LkImage MakeLkImage(const cv::Mat& grey, const LkRefinementOptions& options);
 
-// Refines every quad in place; removes the quads whose legs fail. `kf_left`
+// Refines every quad in place; removes the quads whose legs fail (a window
+// leaving the image, a flat window, a shift beyond max_shift_px). `kf_left`
 // holds the keyframe's left image (the start of every leg but the last).
 void RefineQuadsLk(const LkImage& kf_left, const cv::Mat& kf_right, const LkImage& cur_left,
                    const cv::Mat& cur_right, const LkRefinementOptions& options,

@@ -105,6 +105,9 @@ Status OdometryOptions::Validate() const {
     return Status::InvalidInput(
         "odometry: keyframe_min_inliers >= 0, keyframe_max_frames >= 1 and keyframe_max_rotation_deg > 0");
   }
+  if (!(keyframe_max_scale_change >= 0)) {
+    return Status::InvalidInput("odometry: keyframe_max_scale_change must be >= 0 (0 disables)");
+  }
   if (predicted_radius_growth_px < 0 || !(gate_m_per_frame > 0) || !(gate_deg_per_frame > 0)) {
     return Status::InvalidInput("odometry: predicted_radius_growth_px >= 0 and gates > 0 required");
   }
@@ -451,8 +454,24 @@ void StereoOdometry::UpdateMotionModel(const Frame& f) {
 bool StereoOdometry::KeyframeDue(const Frame& f) const {
   const bool weak = f.step.egomotion.num_inliers < options_.keyframe_min_inliers;
   const bool turned = RadToDeg(RotationAngle(f.step.egomotion.T_C_Cref)) > options_.keyframe_max_rotation_deg;
-  return weak || turned || f.step.mode == OdometryMode::kRelocalised ||
+  return weak || turned || MovedTooFar(f) || f.step.mode == OdometryMode::kRelocalised ||
          frames_since_keyframe_ >= options_.keyframe_max_frames;
+}
+
+// Whether a tracked frame has moved from the keyframe by more than
+// keyframe_max_scale_change times the median depth of its inliers' keyframe
+// points (see OdometryOptions).
+bool StereoOdometry::MovedTooFar(const Frame& f) const {
+  const EgomotionSummary& e = f.step.egomotion;
+  if (!(options_.keyframe_max_scale_change > 0.0) || f.step.mode != OdometryMode::kTracked ||
+      e.inliers.empty()) {
+    return false;
+  }
+  std::vector<double> depth;
+  depth.reserve(e.inliers.size());
+  for (int k : e.inliers) depth.push_back(f.corr[k].p_ref.z());
+  std::nth_element(depth.begin(), depth.begin() + depth.size() / 2, depth.end());
+  return e.T_C_Cref.translation().norm() > options_.keyframe_max_scale_change * depth[depth.size() / 2];
 }
 
 // The stereo points of a tracked frame from its inlier tracks (their current

@@ -5,6 +5,7 @@
 #include "asv/vision/odometry.h"
 
 #include <optional>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -251,6 +252,43 @@ TEST(StereoOdometry, RotationFromTheKeyframeStartsANewKeyframe) {
       }
     }
     EXPECT_EQ(keyframes, max_rotation_deg < 100 ? 1 : 0) << max_rotation_deg;
+  }
+}
+
+// Driving towards the textured plane at 0.1 m per frame (2 % of its 5 m depth
+// per frame): the move since the keyframe relative to the points' depth, not
+// the inlier count, starts a new keyframe once it exceeds
+// keyframe_max_scale_change. Frame 3 has moved 6 % (> 5 %) and becomes the
+// keyframe; with the bound off, the first keyframe serves all 4 frames.
+TEST(StereoOdometry, MovingTowardsTheSceneStartsANewKeyframe) {
+  const StereoRig rig = MakeRig();
+  const cv::Mat texture = testing::RandomTexture(480, 360, 45);
+  constexpr double kForwardM = 0.1;
+  const Transform T_Cr_Cl = MakeTransform(Eigen::Matrix3d::Identity(), Eigen::Vector3d(-kBaseline, 0, 0));
+  auto frame = [&](int k) {
+    const Transform T_C_Cref = MakeTransform(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -kForwardM * k));
+    return std::make_pair(PlaneView(texture, rig, T_C_Cref), PlaneView(texture, rig, T_Cr_Cl * T_C_Cref));
+  };
+  for (const double max_scale_change : {0.05, 0.0}) {
+    OdometryOptions o;
+    o.keyframe_max_scale_change = max_scale_change;
+    StereoOdometry vo(rig, o);
+    double z_kf = 0.0;  // the keyframe's travel from frame 0, metres
+    std::vector<int> keyframes;
+    for (int k = 0; k < 4; ++k) {
+      const auto [l, r] = frame(k);
+      auto s = vo.Process(l, r);
+      ASSERT_TRUE(s.ok()) << s.status().message();
+      if (k == 0) continue;
+      ASSERT_EQ(s->mode, OdometryMode::kTracked) << k << " " << s->egomotion.message;
+      const double z = z_kf - s->egomotion.T_C_Cref.translation().z();
+      EXPECT_NEAR(z, kForwardM * k, 0.01 * k) << k;
+      if (s->new_keyframe) {
+        keyframes.push_back(k);
+        z_kf = z;
+      }
+    }
+    EXPECT_EQ(keyframes, max_scale_change > 0 ? std::vector<int>{3} : std::vector<int>{}) << max_scale_change;
   }
 }
 

@@ -148,7 +148,8 @@ TEST(VoPoseSource, HoldWhenLostKeepsTheLastEstimateThroughAGapAndRecoversAfterIt
 // is opened wide here (1 m per frame), as it is after two re-initialisations in
 // a row (the velocity is then unknown and not gated: the closed loop's case), so
 // it tracks them against the first keyframe with many inliers, consistently.
-// The pose source's gate rejects them; after
+// The keyframe policy's move bound (keyframe_max_scale_change) is off so that
+// the wrong keyframe stays. The pose source's gate rejects them; after
 // max_consecutive_rejections the keyframe is dropped, a new one starts at the
 // held estimate, and the estimate follows the motion again (offset by the
 // jump it never took).
@@ -158,7 +159,7 @@ struct GateRun {
   double motion_err_m = 0.0;  // error of the motion from frame 10 to 39
 };
 
-GateRun RunJump(int max_consecutive_rejections) {
+GateRun RunJump(int max_consecutive_rejections, double keyframe_max_scale_change = 0.0) {
   const StereoRig rig = StereoRig::Default();
   const cv::Mat tex = MakeTexture(3);
   VoPoseSourceOptions o;
@@ -167,6 +168,7 @@ GateRun RunJump(int max_consecutive_rejections) {
   o.max_rate_rad_s = 1.0;
   o.max_consecutive_rejections = max_consecutive_rejections;
   o.odometry.gate_m_per_frame = 1.0;
+  o.odometry.keyframe_max_scale_change = keyframe_max_scale_change;
   VoPoseSource vo(rig, o);
   const double dt = 1.0 / 15.0;
   const Transform jump = MakeTransform(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.0, -0.15, 0.0));
@@ -210,6 +212,14 @@ TEST(VoPoseSource, PersistentGateRejectionsReanchorTheKeyframeAtTheHeldEstimate)
   // the closed loop's vehicle hovers on a rejected pose and never turns so far.
   const GateRun off = RunJump(0);
   EXPECT_GE(off.rejected, 30);
+  // The odometry's own keyframe policy (keyframe_max_scale_change, off above)
+  // replaces the keyframe at the jumped frame already: the jump is large
+  // against the scene's depth. The new keyframe is anchored at the held
+  // estimate, so only that frame is rejected and the motion is followed again.
+  const GateRun policy = RunJump(0, OdometryOptions{}.keyframe_max_scale_change);
+  EXPECT_EQ(policy.rejected, 1);
+  EXPECT_EQ(policy.degraded_from_5, 0);
+  EXPECT_LT(policy.motion_err_m, 0.01);
 }
 
 // Noise-free IMU samples of TruePose at 200 Hz with t in (t0, t1]: constant

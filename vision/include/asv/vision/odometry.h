@@ -8,7 +8,9 @@
 // previous frame, so a hovering vehicle accumulates no drift. The current frame
 // becomes the new keyframe when its inliers against the keyframe fall below
 // `keyframe_min_inliers`, when it has turned more than
-// `keyframe_max_rotation_deg` from the keyframe, when it was relocalised, or
+// `keyframe_max_rotation_deg` from the keyframe, when it has moved more than
+// `keyframe_max_scale_change` times the median depth of its inliers' keyframe
+// points, when it was relocalised, or
 // when the keyframe is older than `keyframe_max_frames`. Only the motions of
 // the frames that become keyframes are chained, so the drift is the sum of
 // those links' errors. The world pose of a keyframe is kept by the caller
@@ -61,6 +63,14 @@ struct OdometryOptions {
   int keyframe_min_inliers = 80;
   int keyframe_max_frames = 1000000;
   double keyframe_max_rotation_deg = 7.0;
+  // keyframe_max_scale_change bounds the translation of a link relative to
+  // the median depth of the inliers' keyframe points (a ratio): moving d
+  // towards a surface at depth Z magnifies its texture by about d / Z, and at
+  // 5 % the outermost samples of an 11 px window (descriptor, LK) are a
+  // quarter pixel off a pure translation. A hovering or slow vehicle keeps its
+  // keyframe; a car at 1 m per frame on a street tens of metres deep changes
+  // it about every frame. 0 disables.
+  double keyframe_max_scale_change = 0.05;
   // Relocalisation needs at least this many inliers (more than tracking: the
   // whole-image matching admits more outliers).
   int reloc_min_inliers = 15;
@@ -198,6 +208,7 @@ class StereoOdometry {
   bool StartKeyframe(Frame& f);
   void PredictFromVelocity(Frame& f) const;
   void RestartRotation();
+  bool MovedTooFar(const Frame& f) const;
   void Gate(const Frame& f, EgomotionSummary* e) const;
   void MatchAndEstimate(Frame& f, const FlowPrediction* pred) const;
   void Track(Frame& f) const;
