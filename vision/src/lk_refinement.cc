@@ -44,11 +44,11 @@ void BlendRows(const cv::Mat& m, float y, int h, int c0, int len, std::vector<fl
   }
 }
 
-// Linear interpolation of a blended row at column offset x (from its c0).
-inline float At(const float* row, float x) {
-  const int i = static_cast<int>(std::floor(x));
-  const float a = x - static_cast<float>(i);
-  return (1.0f - a) * row[i] + a * row[i + 1];
+// Samples (1 - a) row[i] + a row[i + 1] for i = i0 .. i0 + n - 1 (one
+// fractional offset for the whole window row: the loop vectorises).
+inline void Interpolate(const float* row, int i0, float a, int n, float* out) {
+  const float b = 1.0f - a;
+  for (int c = 0; c < n; ++c) out[c] = b * row[i0 + c] + a * row[i0 + c + 1];
 }
 
 // 1D Lucas-Kanade (inverse compositional): the window around p in `from`
@@ -57,11 +57,12 @@ inline float At(const float* row, float x) {
 // than max_shift_px from the start.
 bool TrackAlongRow(const cv::Mat& from, const cv::Mat& to, cv::Point2f p, float* u_to,
                    const LkRefinementOptions& o) {
-  const int h = o.window_px / 2;
+  const int h = o.window_px / 2, n = 2 * h + 1;
   const int reach = static_cast<int>(std::ceil(o.max_shift_px)) + 2;  // search slack, pixels
   const float u0 = *u_to;
   const int y0 = static_cast<int>(std::floor(p.y));
-  const int cf = static_cast<int>(std::floor(p.x)) - h - 2, lf = 2 * h + 5;
+  const int px = static_cast<int>(std::floor(p.x));
+  const int cf = px - h - 2, lf = 2 * h + 5;
   const int ct = static_cast<int>(std::floor(u0)) - h - reach - 1, lt = 2 * h + 2 * reach + 4;
   if (y0 - h < 0 || y0 + h + 1 >= from.rows || cf < 0 || cf + lf > from.cols || ct < 0 ||
       ct + lt > to.cols) {
@@ -70,30 +71,31 @@ bool TrackAlongRow(const cv::Mat& from, const cv::Mat& to, cv::Point2f p, float*
   std::vector<float> src, dst;
   BlendRows(from, p.y, h, cf, lf, &src);
   BlendRows(to, p.y, h, ct, lt, &dst);
-  const int n = 2 * h + 1;
-  std::vector<float> t(static_cast<std::size_t>(n * n)), tx(t.size());
+  // Template rows at p.x - h - 1 .. p.x + h + 1 (one extra sample each side
+  // for the central-difference gradient).
+  std::vector<float> t(static_cast<std::size_t>(n * n)), tx(t.size()), row(static_cast<std::size_t>(n + 2));
+  const float ax = p.x - static_cast<float>(px);
   double hessian = 0.0;
   for (int r = 0; r < n; ++r) {
-    const float* row = src.data() + r * lf;
+    Interpolate(src.data() + r * lf, 1, ax, n + 2, row.data());  // column px - h - 1 is src index 1
     for (int c = 0; c < n; ++c) {
-      const float x = p.x - static_cast<float>(cf) + static_cast<float>(c - h);
-      const int k = r * n + c;
-      t[k] = At(row, x);
-      tx[k] = 0.5f * (At(row, x + 1.0f) - At(row, x - 1.0f));
-      hessian += static_cast<double>(tx[k]) * tx[k];
+      t[r * n + c] = row[c + 1];
+      tx[r * n + c] = 0.5f * (row[c + 2] - row[c]);
+      hessian += static_cast<double>(tx[r * n + c]) * tx[r * n + c];
     }
   }
   if (!(hessian > 1e-6)) return false;
   float u = u0;
   for (int it = 0; it < o.max_iterations; ++it) {
     if (std::abs(u - u0) > static_cast<float>(reach - 1)) return false;
+    const int ui = static_cast<int>(std::floor(u));
+    const float au = u - static_cast<float>(ui);
     double e = 0.0;
     for (int r = 0; r < n; ++r) {
-      const float* row = dst.data() + r * lt;
-      for (int c = 0; c < n; ++c) {
-        e += static_cast<double>(tx[r * n + c]) *
-             (At(row, u - static_cast<float>(ct) + static_cast<float>(c - h)) - t[r * n + c]);
-      }
+      Interpolate(dst.data() + r * lt, ui - h - ct, au, n, row.data());
+      float er = 0.0f;
+      for (int c = 0; c < n; ++c) er += tx[r * n + c] * (row[c] - t[r * n + c]);
+      e += er;
     }
     const float du = static_cast<float>(e / hessian);
     u -= du;
