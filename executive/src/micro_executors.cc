@@ -103,10 +103,17 @@ bool LookedAt(const SupervisorContext& ctx, const Eigen::Vector3d& q) {
   return false;
 }
 
-// The pitch of the running trajectory's planned motion now, radians (0 at rest).
+// The pitch of the way ahead, radians: from the reference to the first knot
+// of the running trajectory past it by more than a cube (the same whether the
+// clock is held at a knot or moving; 0 when none is).
 double ReferencePitch(const SupervisorContext& ctx, SimTimeNs t) {
-  const Eigen::Vector3d v = ctx.traj->Sample(Elapsed(ctx, t)).v_W;
-  return v.norm() < 1e-3 ? 0.0 : std::atan2(v.z(), v.head<2>().norm());
+  const auto& knots = ctx.traj->Knots();
+  const Eigen::Vector3d& p = ctx.last_ref.p_W;
+  for (size_t i = static_cast<size_t>(ctx.TrajectorySegment(t)) + 1; i < knots.size(); ++i) {
+    const Eigen::Vector3d d = knots[i] - p;
+    if (d.norm() > ctx.grid->resolution()) return std::atan2(d.z(), d.head<2>().norm());
+  }
+  return 0.0;
 }
 
 // Returns the rate of the trajectory's clock this tick (1: not slowed).
