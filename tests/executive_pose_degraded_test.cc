@@ -54,9 +54,11 @@ TEST(PlanSupervisorPoseDegraded, BrakesAndHoversWhileDegradedThenReplansAndReach
     }
     if (t == t_recover) ps.SetPoseDegraded(t, false);
     // The brake controller stops within v / 1.5 m/s^2 (0.2 s at 0.3 m/s); from
-    // 1.5 s after the loss to the recovery the vehicle must stay put.
+    // 1.5 s after the loss the vehicle must stay put until the pose has been
+    // lost for 3 s of hover (then it goes back to the view it last tracked:
+    // ReactionControllerOptions::lost_retreat_after_s), 3.5 s after the loss.
     if (t == t_degrade + SecondsToNs(1.5)) p_stopped = s.T_W_B.translation();
-    if (t > t_degrade + SecondsToNs(1.5) && t < t_recover) {
+    if (t > t_degrade + SecondsToNs(1.5) && t < t_degrade + SecondsToNs(3.5)) {
       max_drift_while_hovering = std::max(max_drift_while_hovering, (s.T_W_B.translation() - p_stopped).norm());
     }
     result = ps.Step(t);
@@ -71,6 +73,7 @@ TEST(PlanSupervisorPoseDegraded, BrakesAndHoversWhileDegradedThenReplansAndReach
   // It did not fly on: it stopped well before the goal (2 m away).
   EXPECT_LT(p_stopped.x(), 1.6);
   EXPECT_EQ(CountEvents(log, "pose_degraded", "brake_and_hover"), 1);
+  EXPECT_EQ(log.Count("pose_lost_retreat"), 1);
   EXPECT_EQ(CountEvents(log, "pose_recovered", "replan"), 1);
   ASSERT_TRUE(result.has_value());
   EXPECT_EQ(result->status, executive::MacroStatus::kSucceeded) << result->message;
