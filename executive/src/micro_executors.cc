@@ -7,9 +7,6 @@
 
 #include <fmt/format.h>
 
-#include "asv/core/pose.h"
-#include "turn_sweep.h"
-
 namespace asv::executive {
 
 namespace {
@@ -285,16 +282,7 @@ class PlanToExecutor final : public MicroExecutor {
       // would sweep the body's corners through unknown space, move out of it
       // first (straight and level, without turning), then plan again from
       // there. Without such room the flight turns where it is.
-      const auto hit = TurnSweepUnknown(*ctx.grid, from.p, from.yaw_rad, follow.yaws.front());
-      const auto q = hit ? ctx.TurnRoomTarget(from.p, from.yaw_rad, follow.yaws.front()) : std::nullopt;
-      if (hit) {
-        ctx.log->Emit(t, "turn_room")
-            .Add("from", fmt::format("{:.2f},{:.2f},{:.2f}", from.p.x(), from.p.y(), from.p.z()))
-            .Add("to", q ? fmt::format("{:.2f},{:.2f},{:.2f}", q->x(), q->y(), q->z()) : std::string("none"))
-            .Add("unknown_at", fmt::format("{:.2f},{:.2f},{:.2f}", hit->x(), hit->y(), hit->z()))
-            .Add("turn_deg", WrapAngle(follow.yaws.front() - from.yaw_rad) * 180.0 / M_PI)
-            .Add("micro", m.name);
-      }
+      const auto q = ctx.CheckTurnRoom(t, from.p, from.yaw_rad, follow.yaws.front(), m.name).move_to;
       if (q) {
         m.made_turn_room = true;
         ctx.micros.push_front(

@@ -170,14 +170,8 @@ QueueEdit ReactionController::LookAtUnknown(SimTimeNs t) {
   // out of it first (straight, on the heading the vehicle has), or, where
   // there is no room, do not turn.
   std::optional<Eigen::Vector3d> from = p;
-  if (const auto hit = TurnSweepUnknown(*c.grid, p, c.last_ref.yaw_rad, yaw)) {
-    from = c.TurnRoomTarget(p, c.last_ref.yaw_rad, yaw);
-    c.log->Emit(t, "turn_room")
-        .Add("from", Xyz(p))
-        .Add("to", from ? Xyz(*from) : std::string("none"))
-        .Add("unknown_at", Xyz(*hit))
-        .Add("turn_deg", WrapAngle(yaw - c.last_ref.yaw_rad) * 180.0 / M_PI)
-        .Add("micro", std::string("look"));
+  if (const auto room = c.CheckTurnRoom(t, p, c.last_ref.yaw_rad, yaw, "look"); room.blocked) {
+    from = room.move_to;
     if (from) {
       e.push_front.push_back(
           StraightMicro("back_off", ControlMode::kFreeFlight, *from, c.last_ref.yaw_rad, c.opt.speed_min_mps));
@@ -386,9 +380,9 @@ void ReactionController::StepPoseHold(SimTimeNs t) {
       c.hold_pose.yaw_rad = WrapAngle(c.hold_pose.yaw_rad + std::copysign(ystep, dyaw));
       yaw_rate = std::copysign(options_.lost_retreat_yaw_rate, dyaw);
     }
-    if (v.isZero() && yaw_rate == 0.0) retreat_to_.reset();
+    if (v.isZero() && yaw_rate == 0.0) retreat_to_.reset();  // arrived
   }
-  if (v.isZero() && yaw_rate == 0.0) {
+  if (!retreat_to_) {
     c.SendHold(0.0);
   } else {
     Reference r;

@@ -246,6 +246,24 @@ std::optional<Eigen::Vector3d> SupervisorContext::TurnRoomTarget(const Eigen::Ve
   return std::nullopt;
 }
 
+SupervisorContext::TurnRoomCheck SupervisorContext::CheckTurnRoom(SimTimeNs t, const Eigen::Vector3d& p,
+                                                                 double yaw_from, double yaw_to,
+                                                                 const std::string& micro) const {
+  TurnRoomCheck c;
+  const auto hit = TurnSweepUnknown(*grid, p, yaw_from, yaw_to);
+  if (!hit) return c;
+  c.blocked = true;
+  c.move_to = TurnRoomTarget(p, yaw_from, yaw_to);
+  auto xyz = [](const Eigen::Vector3d& q) { return fmt::format("{:.2f},{:.2f},{:.2f}", q.x(), q.y(), q.z()); };
+  log->Emit(t, "turn_room")
+      .Add("from", xyz(p))
+      .Add("to", c.move_to ? xyz(*c.move_to) : std::string("none"))
+      .Add("unknown_at", xyz(*hit))
+      .Add("turn_deg", WrapAngle(yaw_to - yaw_from) * 180.0 / M_PI)
+      .Add("micro", micro);
+  return c;
+}
+
 bool SupervisorContext::FrontIsEscapeBeforePlan() const {
   return !micros.empty() && micros.front().name == "escape" && micros.size() > 1 &&
          micros[1].kind == MicroKind::kPlanTo;

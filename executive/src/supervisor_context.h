@@ -147,6 +147,16 @@ struct SupervisorContext {
   // Cost: up to 80 points, each a validity query, a segment check and a
   // sweep (TurnSweepUnknown's cost).
   std::optional<Eigen::Vector3d> TurnRoomTarget(const Eigen::Vector3d& p, double yaw_from, double yaw_to) const;
+  // The check before a turn on the spot that `micro` is about to make at p
+  // from yaw_from to yaw_to: blocked when its sweep meets unknown space
+  // (TurnSweepUnknown), and then where to move first (TurnRoomTarget, nullopt
+  // when there is no room); a blocked turn logs event turn_room.
+  struct TurnRoomCheck {
+    bool blocked = false;
+    std::optional<Eigen::Vector3d> move_to;
+  };
+  TurnRoomCheck CheckTurnRoom(SimTimeNs t, const Eigen::Vector3d& p, double yaw_from, double yaw_to,
+                              const std::string& micro) const;
   // The front micro is an escape with the plan to the goal queued after it.
   bool FrontIsEscapeBeforePlan() const;
   // Index of the running trajectory's segment at the current time.
