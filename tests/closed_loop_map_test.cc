@@ -2,10 +2,14 @@
 // catalogue's rooms put them 0.3 m past the bounds) count in its distance
 // field, so clearances near the bounds' edge see them; a ground plane below
 // the bounds' floor does not cost a halo.
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
 #include "asv/core/scenario_catalog.h"
+#include "asv/sim/hull_clearance.h"
 #include "closed_loop.h"
+#include "closed_loop_perception.h"
 
 namespace asv::app {
 namespace {
@@ -33,6 +37,29 @@ TEST(ClosedLoopMap, AWallJustOutsideTheBoundsCountsInTheDistanceField) {
   EXPECT_DOUBLE_EQ(far.DistanceToObstacle(p), go.max_distance_m);
   // Below the floor the field is not kept.
   EXPECT_DOUBLE_EQ(go.distance_clip_min.z(), sc->bounds.min.z());
+}
+
+// The vision loop clears the unknown cubes of the start's turning volume
+// (closed_loop_perception.h): every scenario we ship starts hovering where
+// nothing lies in it, i.e. a 1.0 x 1.0 x 0.4 m box about the start (which holds
+// the cleared cylinder and its cubes) touches no surface.
+TEST(ClosedLoopMap, EveryShippedStartLeavesItsTurningVolumeClear) {
+  std::vector<std::string> names;
+  for (const CatalogEntry& e : ScenarioCatalog()) names.push_back(e.name);
+  for (const auto& f : std::filesystem::directory_iterator(std::filesystem::path(ASV_SOURCE_DIR) / "scenarios/rooms"))
+    if (f.path().extension() == ".yaml") names.push_back(f.path().string());
+  ASSERT_GE(names.size(), 14u);
+  const double r = kStartTurnRadiusM + 0.5 * std::sqrt(2.0) * 0.1;
+  const Eigen::Vector3d box(2 * r, 2 * r, 2 * (kStartTurnHalfHeightM + 0.05));
+  for (const std::string& n : names) {
+    auto sc = ResolveScenario(n);
+    ASSERT_TRUE(sc.ok()) << n << ": " << sc.status().message();
+    if (sc->mission.start_landed) continue;  // the take-off climbs; the vehicle turns once airborne
+    for (const SceneObject& obj : sc->objects) {
+      if (obj.popup_ttc_s >= 0) continue;
+      EXPECT_GT(sim::HullClearance(obj.shape, box, sc->mission.start.p, 0.0), 0.0) << n << ": " << obj.name;
+    }
+  }
 }
 
 }  // namespace

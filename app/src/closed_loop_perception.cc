@@ -9,6 +9,8 @@
 #include <opencv2/core/utility.hpp>
 
 #include "asv/core/random.h"
+#include "asv/core/vehicle_body.h"
+#include "asv/mapping/body_clearing.h"
 #include "asv/mapping/voxel_grid.h"
 #include "asv/render/stereo_renderer.h"
 #include "asv/sim/oracle_perception.h"
@@ -99,6 +101,9 @@ Result<std::unique_ptr<PerceptionStage>> PerceptionStage::Create(const ClosedLoo
   auto ps = vision::MakePoseSource(PoseModeName(o.pose), m.rig, vo, mo);
   if (!ps.ok()) return ps.status();
   m.pose_source = std::move(*ps);
+  if (vision && grid->options().initial_state == mapping::CellState::kUnknown && !sc.mission.start_landed) {
+    mapping::ClearUnknownInCylinder(grid, T_W_B_start.translation(), kStartTurnRadiusM, kStartTurnHalfHeightM);
+  }
   return st;
 }
 
@@ -146,6 +151,9 @@ Result<vision::PoseEstimate> PerceptionStage::VisionWork(const vision::PoseSourc
       const auto i0 = Clock::now();
       grid_->InsertPoints(points, r->camera_origin_W, r->t_ns, odometer);
       timings_.worker_insert += Seconds(i0, Clock::now());
+    }
+    if (grid_->options().initial_state == mapping::CellState::kUnknown) {
+      mapping::ClearUnknownInBox(grid_, r->T_W_B, VehicleBodySize(), kBodyClearInsetM);
     }
   }
   ++m.vision_frame;

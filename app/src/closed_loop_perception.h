@@ -9,6 +9,12 @@
 //   deterministic; nothing else touches the grid or the pose source until the
 //   worker has returned. A camera blackout (sim/sensor_faults.h) replaces both
 //   images by black ones of the same size.
+//   With a map that keeps unknown space, the body's own space is observed free
+//   too (mapping/body_clearing.h): at a hovering start, the volume the vehicle turns
+//   in on the spot (kStartTurnRadiusM, kStartTurnHalfHeightM: the operator
+//   launches it where nothing lies within 0.50 m horizontally and 0.20 m
+//   vertically of its centre), and at every measured pose the body's box
+//   less kBodyClearInsetM.
 // - Oracle (`--perception oracle`): the mocap pose of the current frame; the
 //   scenario's true geometry within the visibility horizon is set in the map
 //   in batches of travel (sim/oracle_perception.h).
@@ -32,6 +38,16 @@ class VoxelGrid;
 }
 
 namespace asv::app {
+
+// The cylinder about the start pose cleared at the start: the body's corners
+// reach 0.354 m, and a cube one of them enters has its centre within half a
+// cube's diagonal (0.071 m) of it; vertically the body's half height (0.10 m)
+// and half a cube.
+inline constexpr double kStartTurnRadiusM = 0.43;
+inline constexpr double kStartTurnHalfHeightM = 0.15;
+// The body's box at a measured pose is cleared less this on each side (the
+// estimate's error, about 1-2 cm in the closed loop).
+inline constexpr double kBodyClearInsetM = 0.02;
 
 // What one camera tick produced.
 struct PerceptionFrame {
