@@ -250,7 +250,7 @@ class PlanToExecutor final : public MicroExecutor {
     MicroSpec& m = ctx.micros.front();
     const Waypoint from = ctx.RefPose();
     if (!m.backed_off) {
-      if (const auto q = ctx.BackOffTarget(from.p)) {
+      if (const auto q = ctx.BackOffTarget(from.p, from.yaw_rad)) {
         // Fly straight out of the obstacles' clearance first (slowly, on the
         // heading it has), then plan from there.
         m.backed_off = true;

@@ -251,6 +251,29 @@ TEST(BackOff, DoesNotBackTowardsUnknownSpace) {
   EXPECT_GT(min_x, start.x() - 0.01);
 }
 
+// A refused start 0.30 m from a wall whose hull's sphere is hemmed in by
+// unknown space: the cubes the body fills are unknown (a body that has not
+// mapped its own space), so every way out starts in an unknown cube and the
+// sphere's rule finds no back-off. The box's own sweep does: straight away
+// from the wall, without entering an unknown cube outside the body, and the
+// flight along the wall succeeds.
+TEST(BackOff, AStartHemmedInByUnknownSpaceBacksOffWithoutEnteringIt) {
+  const Eigen::Vector3d start(1.0, 1.0, 1.0), goal(1.0, 3.0, 1.0);
+  Flight f(true, start, goal);
+  Fill(&f.grid, {0.05, 0.05, 0.05}, {1.25, 3.95, 2.95}, mapping::CellState::kFree);
+  Fill(&f.grid, {1.35, 0.05, 0.05}, {1.35, 3.95, 2.95}, mapping::CellState::kObstacle);
+  Fill(&f.grid, {0.85, 0.85, 0.95}, {1.15, 1.15, 1.05}, mapping::CellState::kUnknown);
+  f.Start();
+  double max_x_after_back_off = 0.0;
+  f.Run(SecondsToNs(60), [&](SimTimeNs) {
+    if (f.Count("path_planned") > 0) max_x_after_back_off = std::max(max_x_after_back_off, f.p().x());
+  });
+  ASSERT_TRUE(f.result.has_value());
+  EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+  EXPECT_EQ(f.Count("back_off"), 1);
+  EXPECT_LE(max_x_after_back_off, 1.3 - PlanSupervisorOptions{}.vehicle_radius_m + 1e-6);
+}
+
 // A goal the map holds 0.05 m inside the planner's clearance of a wall (map
 // noise beside an inspection target) is moved to the nearest valid point
 // within the goal tolerance, and the flight arrives there; a goal deeper

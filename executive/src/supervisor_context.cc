@@ -215,11 +215,26 @@ bool SupervisorContext::BackOffSegmentClear(const Eigen::Vector3d& p, const Eige
   return true;
 }
 
-std::optional<Eigen::Vector3d> SupervisorContext::BackOffTarget(const Eigen::Vector3d& p) const {
+bool SupervisorContext::BackOffSweepClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double yaw) const {
+  const double h = 0.5 * grid->resolution();
+  const double floor_m = std::min(map.DistanceToObstacle(p), opt.vehicle_radius_m);
+  const int n = std::max(1, static_cast<int>(std::ceil((q - p).norm() / h)));
+  for (int k = 1; k <= n; ++k) {
+    if (map.DistanceToObstacle(p + (q - p) * (static_cast<double>(k) / n)) < floor_m) return false;
+  }
+  return !MapKeepsUnknown() || !TranslationSweepUnknown(*grid, p, q, yaw);
+}
+
+std::optional<Eigen::Vector3d> SupervisorContext::BackOffTarget(const Eigen::Vector3d& p, double yaw) const {
   if (checker->StateValid(p)) return std::nullopt;
   const double h = 0.5 * grid->resolution();
-  return NearestOnLattice(p, static_cast<int>(std::round(kBackOffMaxM / h)), h, [this, &p](const Eigen::Vector3d& q) {
-    return bounds.Contains(q) && checker->StateValid(q) && BackOffSegmentClear(p, q);
+  const int n = static_cast<int>(std::round(kBackOffMaxM / h));
+  auto q = NearestOnLattice(p, n, h, [this, &p](const Eigen::Vector3d& c) {
+    return bounds.Contains(c) && checker->StateValid(c) && BackOffSegmentClear(p, c);
+  });
+  if (q || !MapKeepsUnknown()) return q;
+  return NearestOnLattice(p, n, h, [this, &p, yaw](const Eigen::Vector3d& c) {
+    return bounds.Contains(c) && checker->StateValid(c) && BackOffSweepClear(p, c, yaw);
   });
 }
 

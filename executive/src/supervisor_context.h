@@ -135,9 +135,15 @@ struct SupervisorContext {
   // unknown space) no sample is in an unknown cube or closer to one than the
   // smaller of p's distance and the vehicle radius (BackOffSegmentClear).
   // nullopt when p is a valid start or no such point exists.
+  // Where no such point exists (the hull's sphere is hemmed in by unknown
+  // cubes, one of them perhaps overlapping the body), the nearest accepted
+  // state to which the body's box, flown straight at `yaw` without turning,
+  // enters no unknown cube (TranslationSweepUnknown) and along which the
+  // obstacle distance stays as above (BackOffSweepClear).
   static constexpr double kBackOffMaxM = 0.5;
-  std::optional<Eigen::Vector3d> BackOffTarget(const Eigen::Vector3d& p) const;
+  std::optional<Eigen::Vector3d> BackOffTarget(const Eigen::Vector3d& p, double yaw) const;
   bool BackOffSegmentClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const;
+  bool BackOffSweepClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double yaw) const;
   // Where to move before a turn on the spot from yaw_from to yaw_to whose sweep
   // at p meets unknown space (TurnSweepUnknown, turn_sweep.h): the nearest
   // level point, on a lattice of a cube's step within kBackOffMaxM searched

@@ -53,4 +53,36 @@ std::optional<Eigen::Vector3d> TurnSweepUnknown(const mapping::VoxelGrid& grid, 
   return std::nullopt;
 }
 
+std::optional<Eigen::Vector3d> TranslationSweepUnknown(const mapping::VoxelGrid& grid, const Eigen::Vector3d& p_W,
+                                                       const Eigen::Vector3d& q_W, double yaw_rad) {
+  const Eigen::Vector3d body = VehicleBodySize();
+  const double hx = 0.5 * body.x(), hy = 0.5 * body.y();
+  const double h = 0.5 * grid.resolution();
+  const double half_z = 0.5 * body.z() - 1e-3;
+  const int nx = std::max(1, static_cast<int>(std::ceil(2 * hx / h)));
+  const int ny = std::max(1, static_cast<int>(std::ceil(2 * hy / h)));
+  const int nz = std::max(1, static_cast<int>(std::ceil(half_z / h)));
+  const int steps = std::max(1, static_cast<int>(std::ceil((q_W - p_W).norm() / h)));
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  const double tol = kTurnSweepToleranceM;
+  for (int k = 1; k <= steps; ++k) {
+    const Eigen::Vector3d centre = p_W + (q_W - p_W) * (static_cast<double>(k) / steps);
+    for (int ix = 0; ix <= nx; ++ix) {
+      for (int iy = 0; iy <= ny; ++iy) {
+        const double bx = -hx + 2 * hx * ix / nx, by = -hy + 2 * hy * iy / ny;
+        const Eigen::Vector2d d(c * bx - s * by, s * bx + c * by);
+        for (int iz = -nz; iz <= nz; ++iz) {
+          const Eigen::Vector3d pt = centre + Eigen::Vector3d(d.x(), d.y(), half_z * iz / nz);
+          // Inside the box at the start (with the tolerance): the body's own space.
+          const Eigen::Vector3d r = pt - p_W;
+          const double u = c * r.x() + s * r.y(), v = -s * r.x() + c * r.y();
+          if (std::abs(u) <= hx + tol && std::abs(v) <= hy + tol && std::abs(r.z()) <= half_z + tol) continue;
+          if (grid.StateAt(pt) == mapping::CellState::kUnknown) return pt;
+        }
+      }
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace asv::executive

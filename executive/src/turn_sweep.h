@@ -37,4 +37,14 @@ inline constexpr double kTurnSweepToleranceM = 0.02;
 std::optional<Eigen::Vector3d> TurnSweepUnknown(const mapping::VoxelGrid& grid, const Eigen::Vector3d& p_W,
                                                 double yaw_from, double yaw_to);
 
+// The first point, in an unknown cube, that the body's box (level, at yaw
+// yaw_rad) passes moving straight from p_W to q_W without turning, more than
+// kTurnSweepToleranceM outside the box at p_W; nullopt when none. Method: the
+// box's volume on a lattice of half a cube (its faces included, heights
+// strictly inside its height) at steps of at most half a cube along the way,
+// the end included. Cost: O(|q - p| / h * 11 * 11 * 5) cube lookups for the
+// default body and cube, h half a cube.
+std::optional<Eigen::Vector3d> TranslationSweepUnknown(const mapping::VoxelGrid& grid, const Eigen::Vector3d& p_W,
+                                                       const Eigen::Vector3d& q_W, double yaw_rad);
+
 }  // namespace asv::executive

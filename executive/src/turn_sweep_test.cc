@@ -71,5 +71,26 @@ TEST(TurnSweep, IgnoresCubesTheBodyFillsOrCannotReach) {
   EXPECT_FALSE(TurnSweepUnknown(g, kCentre, 0.0, 0.0).has_value());
 }
 
+// A straight move without turning: the box at (1, 1, 1) facing +x spans x in
+// [0.75, 1.25]. A cube [1.3, 1.4) ahead is entered by a move of 0.1 m forward
+// (the front face reaches 1.35), not by one of 0.02 m (within the tolerance)
+// nor by a move sideways or back; a cube the box already fills is not in the
+// way of a move out of it; a turned box (90 degrees) spans x in [0.75, 1.25] too.
+TEST(TranslationSweep, FindsTheUnknownCubeTheMovingBoxEnters) {
+  const auto ahead = FreeRoomWithUnknownCube({1.35, 1.05, 1.05});
+  const auto hit = TranslationSweepUnknown(ahead, kCentre, kCentre + Eigen::Vector3d(0.1, 0, 0), 0.0);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_EQ(ahead.StateAt(*hit), mapping::CellState::kUnknown);
+  EXPECT_FALSE(TranslationSweepUnknown(ahead, kCentre, kCentre + Eigen::Vector3d(0.02, 0, 0), 0.0));
+  EXPECT_FALSE(TranslationSweepUnknown(ahead, kCentre, kCentre + Eigen::Vector3d(0, -0.3, 0), 0.0));
+  EXPECT_FALSE(TranslationSweepUnknown(ahead, kCentre, kCentre + Eigen::Vector3d(-0.3, 0, 0), 0.0));
+  EXPECT_TRUE(TranslationSweepUnknown(ahead, kCentre, kCentre + Eigen::Vector3d(0.1, 0, 0), M_PI / 2));
+  const auto inside = FreeRoomWithUnknownCube({1.15, 1.05, 1.05});
+  EXPECT_FALSE(TranslationSweepUnknown(inside, kCentre, kCentre + Eigen::Vector3d(-0.3, 0, 0), 0.0));
+  // Above the body's height: not in the way of a level move.
+  const auto above = FreeRoomWithUnknownCube({1.35, 1.05, 1.25});
+  EXPECT_FALSE(TranslationSweepUnknown(above, kCentre, kCentre + Eigen::Vector3d(0.2, 0, 0), 0.0));
+}
+
 }  // namespace
 }  // namespace asv::executive
