@@ -255,6 +255,7 @@ Status ClosedLoop::Init() {
   popt.speed_max_mps = sc_.mission.speed_max_mps;
   popt.seed = DeriveSeed(o_.seed, "planner");
   popt.brake_decel_mps2 = wopt.vehicle.gains.brake_decel_mps2;
+  if (o_.perception == PerceptionMode::kVision) popt.max_yaw_rate = kVisionMaxYawRate;
   ps_ = std::make_unique<executive::PlanSupervisor>(&grid_, PlanBounds(sc_), est_vehicle_.get(), &log_, popt);
   tp_->PostGoal(0, MissionGoal(sc_), false);
   return Status::Ok();
@@ -579,10 +580,11 @@ vision::VoPoseSourceOptions ClosedLoopVoOptions(const Scenario& sc, const Stereo
   }
   vo.odometry.stereo.max_disparity_px = max_disparity_px;
   vo.odometry.circular.max_disparity_px = max_disparity_px;
-  // The missions fly at most 0.5 m/s and 0.5 rad/s (plan supervisor limits);
-  // a measurement beyond twice that since the last estimate is rejected.
+  // The missions fly at most 0.5 m/s and turn at most kVisionMaxYawRate (plan
+  // supervisor limits); a measurement beyond twice that since the last
+  // estimate is rejected.
   vo.max_speed_mps = 1.0;
-  vo.max_rate_rad_s = 1.0;
+  vo.max_rate_rad_s = 2.0 * kVisionMaxYawRate;
   return vo;
 }
 

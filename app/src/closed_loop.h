@@ -115,6 +115,12 @@ struct ClosedLoopResult {
 // last command's time), generously; at most kMaxSimTimeS.
 double TimeLimitS(const ClosedLoopOptions& o);
 
+// The vision loop's turn rate limit, rad/s (the executive's max_yaw_rate,
+// the peak of a turn's quintic profile): 2.9 degrees per frame at 15 Hz, the
+// turn per frame the stereo odometry is built to track (3 degrees) with a
+// margin. A turn of 90 degrees takes 1.875 x (pi / 2) / 0.75 = 3.9 s.
+inline constexpr double kVisionMaxYawRate = 0.75;
+
 // How far past the scenario's bounds obstacles count in the closed loop's
 // distance field, metres: the bounding sphere (0.354 m) plus the largest
 // clearance a decision asks of it (the planner's, the segment constraints',
