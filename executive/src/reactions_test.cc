@@ -210,6 +210,16 @@ TEST(UnknownSpace, UnknownBesideThePathStopsTheHullAndIsLookedAt) {
   }
 }
 
+// Runs the flight for `until` and returns the largest x of the vehicle from
+// its first planned path on (after any back-off).
+double MaxXFromFirstPlan(Flight& f, SimTimeNs until) {
+  double max_x = 0.0;
+  f.Run(until, [&](SimTimeNs) {
+    if (f.Count("path_planned") > 0) max_x = std::max(max_x, f.p().x());
+  });
+  return max_x;
+}
+
 // A start the planner refuses, between two walls 0.80 m apart (cube
 // centres): 0.30 m from one, 0.50 m from the other, where the planner needs
 // 0.367 m. A step along the distance field's gradient by the missing
@@ -222,10 +232,7 @@ TEST(BackOff, RefusedStartBacksOffToTheNearestAcceptedOne) {
   Fill(&f.grid, {1.35, 0.55, 0.05}, {1.35, 1.45, 2.95}, mapping::CellState::kObstacle);
   Fill(&f.grid, {0.55, 0.55, 0.05}, {0.55, 1.45, 2.95}, mapping::CellState::kObstacle);
   f.Start();
-  double max_x_after_back_off = 0.0;
-  f.Run(SecondsToNs(60), [&](SimTimeNs) {
-    if (f.Count("path_planned") > 0) max_x_after_back_off = std::max(max_x_after_back_off, f.p().x());
-  });
+  const double max_x_after_back_off = MaxXFromFirstPlan(f, SecondsToNs(60));
   ASSERT_TRUE(f.result.has_value());
   EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
   EXPECT_EQ(f.Count("back_off"), 1);
@@ -264,10 +271,7 @@ TEST(BackOff, AStartHemmedInByUnknownSpaceBacksOffWithoutEnteringIt) {
   Fill(&f.grid, {1.35, 0.05, 0.05}, {1.35, 3.95, 2.95}, mapping::CellState::kObstacle);
   Fill(&f.grid, {0.85, 0.85, 0.95}, {1.15, 1.15, 1.05}, mapping::CellState::kUnknown);
   f.Start();
-  double max_x_after_back_off = 0.0;
-  f.Run(SecondsToNs(60), [&](SimTimeNs) {
-    if (f.Count("path_planned") > 0) max_x_after_back_off = std::max(max_x_after_back_off, f.p().x());
-  });
+  const double max_x_after_back_off = MaxXFromFirstPlan(f, SecondsToNs(60));
   ASSERT_TRUE(f.result.has_value());
   EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
   EXPECT_EQ(f.Count("back_off"), 1);

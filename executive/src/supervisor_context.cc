@@ -197,32 +197,39 @@ Result<Path> SupervisorContext::PlanPath(SimTimeNs t, const Waypoint& from, cons
   return r.path;
 }
 
-bool SupervisorContext::BackOffSegmentClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const {
-  const double h = 0.5 * grid->resolution();
-  const double floor_m = std::min(map.DistanceToObstacle(p), opt.vehicle_radius_m);
-  const bool unknown = MapKeepsUnknown();
+namespace {
+
+// The straight way p-q (sampled every half cube) keeps the obstacle distance
+// at least the smaller of p's and the vehicle radius and, with
+// `sphere_off_unknown`, passes no unknown cube and comes no closer to one than
+// the smaller of p's distance and the vehicle radius.
+bool BackOffWayKeepsFloors(const SupervisorContext& c, const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                           bool sphere_off_unknown) {
+  const double h = 0.5 * c.grid->resolution();
+  const double floor_m = std::min(c.map.DistanceToObstacle(p), c.opt.vehicle_radius_m);
   // Unknown space may hold a surface the camera has not seen: the hull's
   // sphere comes no closer to it than it is at the start.
-  const double r = opt.vehicle_radius_m;
-  const double floor_u = unknown ? std::min(grid->DistanceToUnknown(p, r), r) : 0.0;
+  const double r = c.opt.vehicle_radius_m;
+  const double floor_u = sphere_off_unknown ? std::min(c.grid->DistanceToUnknown(p, r), r) : 0.0;
   const int n = std::max(1, static_cast<int>(std::ceil((q - p).norm() / h)));
   for (int k = 1; k <= n; ++k) {
     const Eigen::Vector3d s = p + (q - p) * (static_cast<double>(k) / n);
-    if (map.DistanceToObstacle(s) < floor_m) return false;
-    if (unknown && (grid->StateAt(s) == mapping::CellState::kUnknown || grid->DistanceToUnknown(s, r) < floor_u))
+    if (c.map.DistanceToObstacle(s) < floor_m) return false;
+    if (sphere_off_unknown &&
+        (c.grid->StateAt(s) == mapping::CellState::kUnknown || c.grid->DistanceToUnknown(s, r) < floor_u))
       return false;
   }
   return true;
 }
 
+}  // namespace
+
+bool SupervisorContext::BackOffSegmentClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const {
+  return BackOffWayKeepsFloors(*this, p, q, MapKeepsUnknown());
+}
+
 bool SupervisorContext::BackOffSweepClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double yaw) const {
-  const double h = 0.5 * grid->resolution();
-  const double floor_m = std::min(map.DistanceToObstacle(p), opt.vehicle_radius_m);
-  const int n = std::max(1, static_cast<int>(std::ceil((q - p).norm() / h)));
-  for (int k = 1; k <= n; ++k) {
-    if (map.DistanceToObstacle(p + (q - p) * (static_cast<double>(k) / n)) < floor_m) return false;
-  }
-  return !MapKeepsUnknown() || !TranslationSweepUnknown(*grid, p, q, yaw);
+  return BackOffWayKeepsFloors(*this, p, q, false) && (!MapKeepsUnknown() || !TranslationSweepUnknown(*grid, p, q, yaw));
 }
 
 std::optional<Eigen::Vector3d> SupervisorContext::BackOffTarget(const Eigen::Vector3d& p, double yaw) const {
