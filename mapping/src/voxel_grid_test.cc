@@ -136,6 +136,41 @@ TEST(VoxelGrid, CubesHitInTheSameCallAreNotClearedByItsRays) {
   EXPECT_EQ(g.InliersAt(far), 1);
 }
 
+// A mismatch behind a surface the grid has evidence of (a stereo match on a
+// repeated texture's neighbouring repeat): its ray ends at the surface and
+// leaves the object's inside unknown. The ray's own end cube is marked as usual.
+TEST(VoxelGrid, RaysEndAtACubeWithSurfaceEvidence) {
+  VoxelGridOptions o = Opts();
+  o.initial_state = CellState::kUnknown;
+  const Vector3d origin(0.05, 0.05, 0.05), face(1.05, 0.05, 0.05), inside(1.45, 0.05, 0.05),
+      behind(2.05, 0.05, 0.05);
+  for (const bool stop : {true, false}) {
+    o.rays_stop_at_surfaces = stop;
+    VoxelGrid g(o);
+    g.InsertPoints({face}, origin, 0, 0.0);  // the face: occupied, one inlier
+    ASSERT_EQ(g.StateAt(face), CellState::kOccupied);
+    g.InsertPoints({behind}, origin + Vector3d(0, 0, 0.01), 1, 0.0);  // within the guard: the face keeps it
+    EXPECT_EQ(g.StateAt(Vector3d(0.55, 0.05, 0.05)), CellState::kFree);  // before the face: cleared
+    EXPECT_EQ(g.StateAt(face), CellState::kOccupied);
+    EXPECT_EQ(g.StateAt(inside), stop ? CellState::kUnknown : CellState::kFree) << stop;
+    EXPECT_EQ(g.StateAt(behind), CellState::kOccupied);
+  }
+  // A ray that takes the face's last inlier (from a new viewpoint) goes on:
+  // the evidence is gone.
+  o.rays_stop_at_surfaces = true;
+  VoxelGrid h(o);
+  h.InsertPoints({face}, origin, 0, 0.0);
+  h.InsertPoints({behind}, origin + Vector3d(-0.5, 0, 0), 1, 0.0);
+  EXPECT_EQ(h.StateAt(face), CellState::kFree);
+  EXPECT_EQ(h.StateAt(inside), CellState::kFree);
+  // An obstacle ends every ray.
+  VoxelGrid w(o);
+  for (int i = 0; i < 3; ++i) w.InsertPoints({face}, origin + Vector3d(0, 0.2 * i, 0), i, 0.2 * i);
+  ASSERT_EQ(w.StateAt(face), CellState::kObstacle);
+  for (int i = 0; i < 5; ++i) w.InsertPoints({behind}, origin + Vector3d(-0.3 * i, 0, 0), 3 + i, 0.0);
+  EXPECT_EQ(w.StateAt(inside), CellState::kUnknown);
+}
+
 TEST(VoxelGrid, MarkTargetSetsTargetAndIgnoresTheOpticalRaysWhichDoNotBlock) {
   VoxelGridOptions o = Opts();
   o.hover_guard_m = -1;

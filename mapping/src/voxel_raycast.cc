@@ -174,13 +174,19 @@ void VoxelGrid::Impl::ClearRay(const Eigen::Vector3d& a, const Eigen::Vector3d& 
       // before is what a branch here would mispredict; an end cube keeps its byte.
       const auto cleared = static_cast<std::uint8_t>((m & ~kStateMask) | kDone);
       c[0] = (m & kEndMark) ? m : cleared;
-    } else if (!(m & (kEndMark | kRayMark))) {
-      ClearCrossed(CubeIn(*brick, li),
-                   Eigen::Vector3i(bx * kBrickSide + lx, by * kBrickSide + ly, bz * kBrickSide + lz), a);
-      if ((c[0] & kRule) != kDone) {
-        c[0] |= kRayMark;
-        marked.push_back(c);
+    } else {
+      if (!(m & (kEndMark | kRayMark))) {
+        ClearCrossed(CubeIn(*brick, li),
+                     Eigen::Vector3i(bx * kBrickSide + lx, by * kBrickSide + ly, bz * kBrickSide + lz), a);
+        if ((c[0] & kRule) != kDone) {
+          c[0] |= kRayMark;
+          marked.push_back(c);
+        }
       }
+      // A cube with evidence of a surface (occupied or obstacle) ends the
+      // ray: the cubes behind it are not cleared (see VoxelGridOptions).
+      const auto s = static_cast<CellState>(c[0] & kStateMask);
+      if (opt.rays_stop_at_surfaces && (s == CellState::kOccupied || s == CellState::kObstacle)) return;
     }
     // The smallest t steps (ties go to z, then y, as in Dda::Next). Branches,
     // not masks: along a ray the choice repeats in predictable runs, and

@@ -79,6 +79,15 @@ struct VoxelGridOptions {
   // distinct viewpoint. Cubes that receive a point in the same call are not
   // cleared by that call's rays (as OctoMap's insertPointCloud).
   bool ray_clearing = true;
+  // A ray ends at the first cube it crosses that holds evidence of a surface
+  // (occupied or obstacle, the call's own end cubes included, after the rule
+  // above has treated the cube): the cubes behind it are not cleared.
+  // A camera cannot see through a surface it has observed, and a point beyond
+  // one is a mismatch: a stereo match on a repeated texture's neighbouring
+  // repeat lands metres behind its surface, and its ray would clear the
+  // inside of the object. Cubes before the first such cube are cleared as
+  // usual. False: rays run to their end.
+  bool rays_stop_at_surfaces = true;
   // Points farther than this from the origin are skipped (no endpoint, no ray).
   // The last camera position is stored in 10 bits per axis relative to the cube
   // centre, in steps of max(2 cm, (max_range_m + resolution_m) / 511).
