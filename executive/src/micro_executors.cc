@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "turn_sweep.h"
+
 namespace asv::executive {
 
 namespace {
@@ -65,6 +67,14 @@ class HoldExecutor final : public MicroExecutor {
 //    resumes when the trajectory starts such a descent (event
 //    unknown_bound_resumed), kMaxDescentReplans times per macro-action (then
 //    descents are let go as the rest);
+//  - a turn on the spot at a knot (follow-path flights turn to each segment's
+//    heading before flying it; the first turn too, flown where the plan found
+//    no room for it) is held while the box's sweep from the reference's
+//    heading to the knot's meets unknown space (TurnSweepUnknown, checked
+//    every kKnotTurnCheckS), with the same ladder of looks and let-go as a
+//    speed bound held at zero (event knot_turn_held on entry). The bound
+//    alone stops the vehicle at such a knot (FreeDistanceAhead), but the
+//    turn itself moves no distance for it to hold;
 //  - the clearance reaction's slow-down: while the hull's clearance on the map
 //    (estimated pose) is below the segment's md, v <= ms of that clearance (the
 //    segment-constraint rule, section 1.2; at least the cautious speed),
@@ -75,6 +85,7 @@ constexpr int kMaxLooks = 6;
 constexpr int kMaxDescentReplans = 2;
 constexpr double kUnknownSideMinM = 0.05;
 constexpr double kUnknownSideMaxM = 0.30;
+constexpr double kKnotTurnCheckS = 0.1;
 
 double ClearanceSpeed(const SupervisorContext& ctx, SimTimeNs t, bool* low) {
   *low = false;
@@ -113,6 +124,43 @@ double ReferencePitch(const SupervisorContext& ctx, SimTimeNs t) {
   return 0.0;
 }
 
+// The reaction to a flight held still by unknown space at `blocking` for
+// ctx.governor_stall_s: a look there, a descent planned again, or the let-go.
+void HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& blocking) {
+  const MicroSpec& m = ctx.micros.front();
+  if (ctx.governor_stall_s >= kLookAfterS && static_cast<int>(ctx.looked_at.size()) < kMaxLooks && m.has_goal &&
+      !LookedAt(ctx, blocking)) {
+    ctx.look_at = blocking;
+  } else if (ctx.governor_stall_s >= kGovernorStallS && m.has_goal && ctx.descent_replans < kMaxDescentReplans &&
+             ReferencePitch(ctx, t) < -ctx.opt.camera_half_vfov_rad) {
+    // A descent steeper than the camera sees, held by unknown space below:
+    // not let go (it would lower the body onto what nobody has seen); look
+    // and plan again, where the planner's descent rule knows those cubes.
+    ++ctx.descent_replans;
+    ctx.look_at = blocking;
+  } else if (ctx.governor_stall_s >= kGovernorStallS) {
+    ctx.governor_released = true;
+    ctx.governor_release_p = ctx.last_ref.p_W;
+    ctx.log->Emit(t, "unknown_stall").Add("micro", m.name).Add("held_s", ctx.governor_stall_s);
+  }
+}
+
+// The point in unknown space that the turn on the spot the trajectory flies
+// at t sweeps (from the reference's heading to the knot's), if it is one and
+// such a point exists; the answer is kept for kKnotTurnCheckS of the same segment.
+std::optional<Eigen::Vector3d> BlockedKnotTurn(SupervisorContext& ctx, SimTimeNs t) {
+  const int seg = ctx.TrajectorySegment(t);
+  if (seg + 1 >= static_cast<int>(ctx.traj_path.size())) return std::nullopt;
+  const Waypoint& a = ctx.traj_path[static_cast<size_t>(seg)];
+  const Waypoint& b = ctx.traj_path[static_cast<size_t>(seg) + 1];
+  if ((b.p - a.p).norm() > 1e-3) return std::nullopt;
+  if (seg == ctx.knot_turn_segment && t - ctx.knot_turn_t < SecondsToNs(kKnotTurnCheckS)) return ctx.knot_turn_hit;
+  ctx.knot_turn_segment = seg;
+  ctx.knot_turn_t = t;
+  ctx.knot_turn_hit = TurnSweepUnknown(*ctx.grid, b.p, ctx.last_ref.yaw_rad, b.yaw_rad);
+  return ctx.knot_turn_hit;
+}
+
 // Returns the rate of the trajectory's clock this tick (1: not slowed).
 double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const MicroSpec& m = ctx.micros.front();
@@ -120,6 +168,18 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   ctx.governor_t = t;
   if (!m.monitored || !ctx.MapKeepsUnknown() || prev < 0 || t <= prev) return 1.0;
   const double dt = NsToSeconds(t - prev);
+  if (!ctx.governor_released) {
+    if (const auto hit = BlockedKnotTurn(ctx, t)) {
+      if (ctx.governor_stall_s == 0.0) {
+        ctx.log->Emit(t, "knot_turn_held").Add("micro", m.name).Add("unknown_at",
+            fmt::format("{:.2f},{:.2f},{:.2f}", hit->x(), hit->y(), hit->z()));
+      }
+      ctx.micro_t0 += SecondsToNs(dt);
+      ctx.governor_stall_s += dt;
+      HeldByUnknown(ctx, t, *hit);
+      return 0.0;
+    }
+  }
   const double a = std::min(ctx.opt.brake_decel_mps2, ctx.opt.max_acc_mps2);
   const double v = ctx.traj->Sample(Elapsed(ctx, t)).v_W.norm();
   double v_free = std::numeric_limits<double>::infinity();
@@ -152,21 +212,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const double rate = v_allow / v;
   ctx.micro_t0 += SecondsToNs(dt * (1.0 - rate));
   ctx.governor_stall_s = (rate < 1e-3 && v_free <= v_clear) ? ctx.governor_stall_s + dt : 0.0;
-  if (ctx.governor_stall_s >= kLookAfterS && static_cast<int>(ctx.looked_at.size()) < kMaxLooks && m.has_goal &&
-      !LookedAt(ctx, blocking)) {
-    ctx.look_at = blocking;
-  } else if (ctx.governor_stall_s >= kGovernorStallS && m.has_goal && ctx.descent_replans < kMaxDescentReplans &&
-             ReferencePitch(ctx, t) < -ctx.opt.camera_half_vfov_rad) {
-    // A descent steeper than the camera sees, held by unknown space below:
-    // not let go (it would lower the body onto what nobody has seen); look
-    // and plan again, where the planner's descent rule knows those cubes.
-    ++ctx.descent_replans;
-    ctx.look_at = blocking;
-  } else if (ctx.governor_stall_s >= kGovernorStallS) {
-    ctx.governor_released = true;
-    ctx.governor_release_p = ctx.last_ref.p_W;
-    ctx.log->Emit(t, "unknown_stall").Add("micro", m.name).Add("held_s", ctx.governor_stall_s);
-  }
+  HeldByUnknown(ctx, t, blocking);
   return rate;
 }
 

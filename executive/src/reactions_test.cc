@@ -210,6 +210,72 @@ TEST(UnknownSpace, UnknownBesideThePathStopsTheHullAndIsLookedAt) {
   }
 }
 
+// A flight around a block (the room observed free): up from (1, 0.8), then
+// east to (6, 3.2), turning on the spot at the plan's corner knot. When the
+// vehicle stops at that knot, a cube that the body's trailing corner would
+// sweep beside it becomes unknown: a surface nobody has seen may stand there.
+// The turn is held (knot_turn_held) and the corner stays out of the cube
+// until the bound lets go (unknown_stall). Mapped free again once the hold
+// began, the turn goes on without a let-go and the flight arrives.
+TEST(UnknownSpace, ATurnAtAKnotIsHeldWhileItsSweepMeetsUnknownSpace) {
+  for (const bool mapped : {false, true}) {
+    Flight f(true, {1, 0.8, 1}, {6, 3.2, 1});
+    Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+    Fill(&f.grid, {2.05, 0.05, 0.05}, {7.95, 2.15, 2.95}, mapping::CellState::kObstacle);
+    f.Start();
+    f.Run(SecondsToNs(0.2));
+    ASSERT_FALSE(f.ps->stats().planned_paths.empty());
+    const Path path = f.ps->stats().planned_paths.front();
+    // The knot with the largest turn of heading.
+    int knot = -1;
+    double turn = 0.0, heading_in = 0.0;
+    for (size_t i = 1; i + 1 < path.size(); ++i) {
+      const Eigen::Vector3d a = path[i].p - path[i - 1].p, b = path[i + 1].p - path[i].p;
+      const double h1 = std::atan2(a.y(), a.x()), d = WrapAngle(std::atan2(b.y(), b.x()) - h1);
+      if (std::abs(d) > std::abs(turn)) {
+        turn = d;
+        knot = static_cast<int>(i);
+        heading_in = h1;
+      }
+    }
+    ASSERT_GE(knot, 1);
+    ASSERT_GT(std::abs(turn), DegToRad(30.0)) << "the plan turns the corner at one knot";
+    const Eigen::Vector3d k = path[static_cast<size_t>(knot)].p;
+    // The trailing corner (at -135 degrees from the heading, turning left;
+    // mirrored turning right) sweeps from there on by the turn: halfway along
+    // its arc, 0.345 m out, lies a point outside the box before and after the
+    // turn that the corner passes through.
+    const double sgn = turn > 0 ? 1.0 : -1.0;
+    const double side = heading_in + sgn * (DegToRad(-135.0) + 0.5 * std::abs(turn));
+    const Eigen::Vector3d q = k + 0.345 * Eigen::Vector3d(std::cos(side), std::sin(side), 0.0);
+    bool made_unknown = false, mapped_again = false, entered_before_let_go = false;
+    f.Run(SecondsToNs(120), [&](SimTimeNs) {
+      const VehicleState s = f.vehicle.State();
+      if (!made_unknown && (s.T_W_B.translation() - k).norm() < 0.03 && s.v_W.norm() < 0.02) {
+        f.grid.SetState(q, mapping::CellState::kUnknown);
+        made_unknown = true;
+      }
+      if (mapped && made_unknown && !mapped_again && f.Count("knot_turn_held") > 0) {
+        f.grid.SetState(q, mapping::CellState::kFree);
+        mapped_again = true;
+      }
+      // Is q inside the level body box at the true pose?
+      const Eigen::Vector3d b = s.T_W_B.linear().transpose() * (q - s.T_W_B.translation());
+      const Eigen::Vector3d half = 0.5 * VehicleBodySize();
+      const bool inside = std::abs(b.x()) < half.x() && std::abs(b.y()) < half.y();
+      if (made_unknown && !mapped_again && inside && f.Count("unknown_stall") == 0) entered_before_let_go = true;
+    });
+    ASSERT_TRUE(made_unknown) << "the vehicle stopped at the corner knot";
+    EXPECT_GE(f.Count("knot_turn_held"), 1) << mapped;
+    EXPECT_FALSE(entered_before_let_go) << mapped;
+    ASSERT_TRUE(f.result.has_value());
+    EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+    if (mapped) {
+      EXPECT_EQ(f.Count("unknown_stall"), 0);
+    }
+  }
+}
+
 // Runs the flight for `until` and returns the largest x of the vehicle from
 // its first planned path on (after any back-off).
 double MaxXFromFirstPlan(Flight& f, SimTimeNs until) {

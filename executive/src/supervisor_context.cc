@@ -302,6 +302,8 @@ void SupervisorContext::ClearTrajectory() {
   governor_t = -1;
   governor_stall_s = 0.0;
   governor_released = false;
+  knot_turn_segment = -1;
+  knot_turn_hit.reset();
   look_at.reset();
   clearance_low = false;
 }

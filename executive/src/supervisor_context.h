@@ -88,6 +88,11 @@ struct SupervisorContext {
   double governor_stall_s = 0.0;
   bool governor_released = false;
   Eigen::Vector3d governor_release_p = Eigen::Vector3d::Zero();
+  // The governor's last sweep check of a turn on the spot at a knot: the
+  // trajectory segment, when, and the unknown point it met (if any).
+  int knot_turn_segment = -1;
+  SimTimeNs knot_turn_t = 0;
+  std::optional<Eigen::Vector3d> knot_turn_hit;
   // The look reaction (ReactionController::LookAtUnknown): where the governor
   // was held by unknown space it wants the camera to look, and the points the
   // running macro-action has looked at (their count is its number of looks).
