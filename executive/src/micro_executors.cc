@@ -60,7 +60,11 @@ class HoldExecutor final : public MicroExecutor {
 //    plans again), at most kMaxLooks per macro-action and not twice at the
 //    same cube (LookedAt); past those, held still
 //    for kGovernorStallS the bound lets go (event unknown_stall): the camera
-//    cannot see there (a climb, mostly; or a surface too plain to map). A
+//    cannot see there (a climb, mostly; or a surface too plain to map). The
+//    let-go is for the space that held it: once the reference has moved
+//    farther than that point plus the vehicle radius from where it was let
+//    go, at the next knot (on another segment of the trajectory) the bound
+//    holds again (event unknown_bound_rearmed). A
 //    descent steeper than the camera sees (pitch < -camera_half_vfov_rad) is
 //    not let go: it would lower the body onto what nobody has seen. Held
 //    there, the vehicle looks and plans again instead, and a let-go bound
@@ -79,7 +83,11 @@ class HoldExecutor final : public MicroExecutor {
 //    (estimated pose) is below the segment's md, v <= ms of that clearance (the
 //    segment-constraint rule, section 1.2; at least the cautious speed),
 //    event clearance_low on entry.
-constexpr double kGovernorStallS = 3.0;
+// Held still, the map takes in what the camera sees from there within a few
+// frames (kLookAfterS is 15 frames at 15 Hz, as long as a look dwells), and
+// a hovering camera adds nothing after that (the map's hovering guard): the
+// let-go waits half a second past the look's time, not longer.
+constexpr double kGovernorStallS = 1.5;
 constexpr double kLookAfterS = 1.0;
 constexpr int kMaxLooks = 6;
 constexpr int kMaxDescentReplans = 2;
@@ -141,6 +149,8 @@ void HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& b
   } else if (ctx.governor_stall_s >= kGovernorStallS) {
     ctx.governor_released = true;
     ctx.governor_release_p = ctx.last_ref.p_W;
+    ctx.governor_release_segment = ctx.TrajectorySegment(t);
+    ctx.governor_release_reach_m = (blocking - ctx.last_ref.p_W).norm() + ctx.opt.vehicle_radius_m;
     ctx.log->Emit(t, "unknown_stall").Add("micro", m.name).Add("held_s", ctx.governor_stall_s);
   }
 }
@@ -184,6 +194,17 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const double v = ctx.traj->Sample(Elapsed(ctx, t)).v_W.norm();
   double v_free = std::numeric_limits<double>::infinity();
   Eigen::Vector3d blocking = Eigen::Vector3d::Zero();
+  if (ctx.governor_released && ctx.TrajectorySegment(t) != ctx.governor_release_segment &&
+      (ctx.last_ref.p_W - ctx.governor_release_p).norm() > ctx.governor_release_reach_m) {
+    // The let-go was for the space that held it: once the hull is past that
+    // point, at the next knot, the trajectory flies elsewhere (or turns
+    // there) and the bound holds again.
+    ctx.governor_released = false;
+    ctx.governor_stall_s = 0.0;
+    ctx.log->Emit(t, "unknown_bound_rearmed")
+        .Add("micro", m.name)
+        .Add("moved_m", (ctx.last_ref.p_W - ctx.governor_release_p).norm());
+  }
   if (ctx.governor_released && ctx.descent_replans < kMaxDescentReplans &&
       ReferencePitch(ctx, t) < -ctx.opt.camera_half_vfov_rad) {
     ctx.governor_released = false;

@@ -197,6 +197,14 @@ std::optional<QueueEdit> ReactionController::CheckHullClearance(SimTimeNs t) {
   // planner's clearance as well, the vehicle brakes, hovers and plans again
   // from where it stopped, backing off first.
   if (!(clearance < md) || !(d < c.checker->required_clearance())) return std::nullopt;
+  // Unless the deficit is the flight's own position error: the reference
+  // still keeps the segment's md on the map (the plan is as valid as when it
+  // was made) and the body is within kTrackingSlackM of it. The slow-down
+  // stands and the controller brings the body back; braking there would stop
+  // the body inside the deficit and plan the same way again (at a goal beside
+  // a surface, again and again).
+  const double ref_clearance = c.map.DistanceToObstacle(c.last_ref.p_W) - c.opt.vehicle_radius_m;
+  if (c.have_ref && ref_clearance >= md && (p - c.last_ref.p_W).norm() <= kTrackingSlackM) return std::nullopt;
   const MicroSpec& m = c.micros.front();
   const bool escape = c.FrontIsEscapeBeforePlan();
   ++c.stats.n_brake;

@@ -125,8 +125,13 @@ class ReactionController {
   std::optional<QueueEdit> TryEscape(SimTimeNs t, const PathEvent& hit);
   bool SuspendsOnDegradedPose() const;
   // In a map that keeps unknown space: the hull's clearance on the map from
-  // the estimated pose below the running segment's md (event clearance_low).
+  // the estimated pose below the running segment's md and inside the
+  // planner's clearance (event clearance_low, brake and back off), unless
+  // the reference keeps md and the body is within kTrackingSlackM of it.
   std::optional<QueueEdit> CheckHullClearance(SimTimeNs t);
+  // The position error (tracking and estimate) a flight has anyway, metres:
+  // half a cube, the resolution the map's clearances are known to.
+  static constexpr double kTrackingSlackM = 0.05;
 
   SupervisorContext* ctx_;
   ReactionControllerOptions options_;

@@ -34,9 +34,11 @@ class IdealVehicle final : public VehicleInterface {
       state_.v_W.setZero();
       return;
     }
-    state_.T_W_B = PoseFromYaw(r.p_W, r.yaw_rad);
+    state_.T_W_B = PoseFromYaw(r.p_W + offset, r.yaw_rad);
     state_.v_W = r.v_W;
   }
+  // A constant tracking error: the vehicle sits this far from its reference.
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
 
  private:
   VehicleState state_;
@@ -160,8 +162,8 @@ TEST(UnknownSpace, SpeedBoundStopsTheVehicleBeforeUnobservedSpace) {
   Fill(&f.grid, {0.05, 0.05, 0.05}, {3.0, 3.95, 2.95}, mapping::CellState::kFree);
   f.Start();
   double max_x = 0.0;
-  // At 0.3 m/s the edge is reached after about 13 s; 2 s later (within the
-  // 3 s the bound holds before it lets go) the vehicle must still be there.
+  // At 0.3 m/s the edge is reached after about 13 s; 2 s later (held, or
+  // looking at the unknown space: no let-go before a look) it must still be there.
   f.Run(SecondsToNs(15), [&](SimTimeNs) { max_x = std::max(max_x, f.p().x()); });
   const double radius = PlanSupervisorOptions{}.vehicle_radius_m;
   EXPECT_LE(max_x, 3.0 + 0.05 - radius + 0.05);
@@ -439,6 +441,43 @@ TEST(ClearanceReaction, SlowsDownWhenTheHullClearanceFallsBelowMd) {
   EXPECT_EQ(f.Count("obstacle_on_path"), 0);
 }
 
+// A corridor of walls whose cubes' faces stand 0.40 m either side of the
+// straight way (x from 2 to 5): the plan's sphere (0.367 m) keeps 0.033 m.
+// The vehicle flies 4 cm to the left of its reference (a tracking error):
+// its sphere is 7 mm inside the planner's clearance. The reference keeps the
+// segment's md, so the vehicle slows down and flies on; it does not brake and
+// back off (which would stop it inside the deficit and plan the same way
+// again). With the wall moved 5 cm in once the flight has begun (the map
+// changed under the plan), the reference no longer keeps md: it brakes.
+TEST(ClearanceReaction, ATrackingErrorInsideThePlannersClearanceSlowsDownWithoutBraking) {
+  for (const bool wall_moves : {false, true}) {
+    Flight f(true, {1, 2, 1}, {6, 2, 1});
+    Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+    Fill(&f.grid, {2.0, 1.45, 0.3}, {5.0, 1.55, 2.0}, mapping::CellState::kObstacle);
+    Fill(&f.grid, {2.0, 2.45, 0.3}, {5.0, 2.55, 2.0}, mapping::CellState::kObstacle);
+    f.vehicle.offset = Eigen::Vector3d(0.0, 0.04, 0.0);
+    f.Start();
+    bool moved = false;
+    f.Run(SecondsToNs(80), [&](SimTimeNs) {
+      if (wall_moves && !moved && f.p().x() > 2.5) {
+        moved = true;
+        Fill(&f.grid, {2.0, 2.35, 0.3}, {5.0, 2.35, 2.0}, mapping::CellState::kObstacle);
+      }
+    });
+    int brakes = 0;
+    for (const auto& e : f.log.events())
+      if (e.type == "clearance_low" && std::get<std::string>(*e.Find("reaction")) == "brake_back_off") ++brakes;
+    if (!wall_moves) {
+      EXPECT_GE(f.Count("clearance_low"), 1);  // the slow-down
+      EXPECT_EQ(brakes, 0);
+      ASSERT_TRUE(f.result.has_value());
+      EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+    } else {
+      EXPECT_GE(brakes, 1);
+    }
+  }
+}
+
 // Whether any of a cube's points (a 5^3 grid inside it) lies in the body's box at the vehicle's pose.
 bool HullMeetsCube(const VehicleState& s, const Eigen::Vector3d& lo, double edge) {
   const Eigen::Vector3d half = 0.5 * VehicleBodySize();
@@ -518,9 +557,9 @@ TEST(PoseLoss, BacksAwayWithoutTurningWhenThePoseStaysLost) {
 
 // Two cubes on a level flight's line that no look can map (the map is never
 // updated): held still before the first, after its looks the bound lets go,
-// for the rest of the level flight (the camera faces where it goes), so it
-// is not held again before the second; a let-go bound resumes only on a
-// descent steeper than the camera sees.
+// for the rest of the level flight's one segment (the camera faces where it
+// goes), so it is not held again before the second; within a segment a
+// let-go bound resumes only on a descent steeper than the camera sees.
 TEST(UnknownSpace, ALevelLetGoStaysLetGo) {
   Flight f(true, {1, 2, 1}, {7, 2, 1});
   Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
@@ -531,6 +570,63 @@ TEST(UnknownSpace, ALevelLetGoStaysLetGo) {
   EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
   EXPECT_EQ(f.Count("unknown_bound_resumed"), 0);
   EXPECT_EQ(f.Count("unknown_stall"), 1);
+}
+
+// A let-go is for the space that held it, not for the rest of the flight:
+// around a block (up, then east at its corner knot), one cube on each leg's
+// line that no look maps. Held before the first, the bound lets go; past
+// that cube and the corner it holds again (unknown_bound_rearmed), so the
+// second is met held still as well: it is looked at (and the plan from
+// there passes beside it) instead of being flown into.
+TEST(UnknownSpace, ALetGoEndsAtTheNextKnotPastTheSpaceThatHeldIt) {
+  Flight f(true, {1, 0.8, 1}, {6, 3.2, 1});
+  Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+  Fill(&f.grid, {2.05, 0.05, 0.05}, {7.95, 2.15, 2.95}, mapping::CellState::kObstacle);
+  f.Start();
+  f.Run(SecondsToNs(0.2));
+  ASSERT_FALSE(f.ps->stats().planned_paths.empty());
+  const Path path = f.ps->stats().planned_paths.front();
+  // The corner: the knot with the largest turn of heading.
+  size_t knot = 0;
+  double turn = 0.0;
+  for (size_t i = 1; i + 1 < path.size(); ++i) {
+    const Eigen::Vector3d a = path[i].p - path[i - 1].p, b = path[i + 1].p - path[i].p;
+    const double d = std::abs(WrapAngle(std::atan2(b.y(), b.x()) - std::atan2(a.y(), a.x())));
+    if (d > turn) {
+      turn = d;
+      knot = i;
+    }
+  }
+  ASSERT_GT(turn, DegToRad(30.0)) << "the plan turns the corner at one knot";
+  const Eigen::Vector3d first = path[knot - 1].p + 0.6 * (path[knot].p - path[knot - 1].p);
+  // 1.5 m along the path past the corner.
+  Eigen::Vector3d second = path.back().p;
+  double left = 1.5;
+  for (size_t i = knot; i + 1 < path.size(); ++i) {
+    const double len = (path[i + 1].p - path[i].p).norm();
+    if (len >= left) {
+      second = path[i].p + (left / len) * (path[i + 1].p - path[i].p);
+      break;
+    }
+    left -= len;
+  }
+  ASSERT_GT((first - path[0].p).norm(), 0.6);
+  ASSERT_GT((second - path[knot].p).norm(), 1.0);
+  f.grid.SetState(first, mapping::CellState::kUnknown);
+  f.grid.SetState(second, mapping::CellState::kUnknown);
+  bool entered_second_unheld = false;
+  f.Run(SecondsToNs(200), [&](SimTimeNs) {
+    // The second point inside the body's box before the bound held there?
+    const Eigen::Vector3d b = f.vehicle.State().T_W_B.inverse() * second;
+    if ((b.cwiseAbs() - 0.5 * VehicleBodySize()).maxCoeff() < 0 && f.Count("unknown_ahead") < 2)
+      entered_second_unheld = true;
+  });
+  ASSERT_TRUE(f.result.has_value());
+  EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+  EXPECT_EQ(f.Count("unknown_stall"), 1);  // at the first
+  EXPECT_EQ(f.Count("unknown_bound_rearmed"), 1);
+  EXPECT_EQ(f.Count("unknown_ahead"), 2);  // a look at each
+  EXPECT_FALSE(entered_second_unheld);
 }
 
 // The pose is lost halfway through the first turn on the spot (the camera

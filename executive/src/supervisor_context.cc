@@ -302,6 +302,7 @@ void SupervisorContext::ClearTrajectory() {
   governor_t = -1;
   governor_stall_s = 0.0;
   governor_released = false;
+  governor_release_segment = -1;
   knot_turn_segment = -1;
   knot_turn_hit.reset();
   look_at.reset();

@@ -83,11 +83,14 @@ struct SupervisorContext {
   bool in_reaction = false;
   // Speed bound of the running trajectory (StepGoverned): the time of the
   // previous tick, how long it has been held still, and whether it was let go
-  // (and where).
+  // (where, on which of the trajectory's segments, and how far from there the
+  // point in unknown space that held it lay).
   SimTimeNs governor_t = -1;
   double governor_stall_s = 0.0;
   bool governor_released = false;
   Eigen::Vector3d governor_release_p = Eigen::Vector3d::Zero();
+  int governor_release_segment = -1;
+  double governor_release_reach_m = 0.0;
   // The governor's last sweep check of a turn on the spot at a knot: the
   // trajectory segment, when, and the unknown point it met (if any).
   int knot_turn_segment = -1;
