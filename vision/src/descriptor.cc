@@ -3,7 +3,10 @@
 
 #include <emmintrin.h>
 
-#include <opencv2/imgproc.hpp>
+#include <algorithm>
+#include <cstdint>
+
+#include "asv/core/check.h"
 
 namespace asv::vision {
 namespace {
@@ -34,14 +37,73 @@ static_assert(kPattern[0].du == -3 && kPattern[0].dv == -5 && kPattern[3].du == 
 
 }  // namespace
 
+namespace {
+
+// clamp(s / 4 + 128) of 3x3 Sobel responses s in [-1020, 1020], the quotient
+// rounded half to even as cv::Mat::convertTo(CV_8U, 0.25, 128) rounds it: with
+// x = s + 512 = 4q + r, (x + 1 + (q & 1)) >> 2 is q, or q + 1 for r = 3 and for
+// r = 2 with q odd.
+inline std::uint8_t QuarterPlus128(int s) {
+  const int x = s + 512;
+  return static_cast<std::uint8_t>(std::clamp((x + 1 + ((x >> 2) & 1)) >> 2, 0, 255));
+}
+inline __m128i QuarterPlus128(__m128i s) {
+  const __m128i x = _mm_add_epi16(s, _mm_set1_epi16(512));
+  const __m128i odd = _mm_and_si128(_mm_srai_epi16(x, 2), _mm_set1_epi16(1));
+  return _mm_srai_epi16(_mm_add_epi16(_mm_add_epi16(x, _mm_set1_epi16(1)), odd), 2);
+}
+
+// One output row of ComputeSobel8 from the input rows above (a), at (b) and
+// below (c) it, replicated at the image's top and bottom by the caller.
+void Sobel8Row(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t* c, int w,
+               std::uint8_t* du, std::uint8_t* dv) {
+  // Column x of the vertical smoothing a + 2b + c and difference c - a;
+  // columns -1 and w are replicated.
+  const auto at = [w](int x) { return std::clamp(x, 0, w - 1); };
+  const auto smooth = [&](int x) { return a[at(x)] + 2 * b[at(x)] + c[at(x)]; };
+  const auto diff = [&](int x) { return c[at(x)] - a[at(x)]; };
+  const auto scalar = [&](int x) {
+    du[x] = QuarterPlus128(smooth(x + 1) - smooth(x - 1));
+    dv[x] = QuarterPlus128(diff(x - 1) + 2 * diff(x) + diff(x + 1));
+  };
+  if (w < 10) {
+    for (int x = 0; x < w; ++x) scalar(x);
+    return;
+  }
+  scalar(0);
+  const __m128i zero = _mm_setzero_si128();
+  const auto load = [&](const std::uint8_t* p) {
+    return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero);
+  };
+  // Eight columns x .. x + 7 at a time, reading x - 1 .. x + 8 (inside the row).
+  int x = 1;
+  for (; x + 9 <= w; x += 8) {
+    __m128i s[3], d[3];
+    for (int k = 0; k < 3; ++k) {
+      const __m128i ra = load(a + x - 1 + k), rb = load(b + x - 1 + k), rc = load(c + x - 1 + k);
+      s[k] = _mm_add_epi16(_mm_add_epi16(ra, rc), _mm_add_epi16(rb, rb));
+      d[k] = _mm_sub_epi16(rc, ra);
+    }
+    const __m128i gx = _mm_sub_epi16(s[2], s[0]);
+    const __m128i gy = _mm_add_epi16(_mm_add_epi16(d[0], d[2]), _mm_add_epi16(d[1], d[1]));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(du + x), _mm_packus_epi16(QuarterPlus128(gx), zero));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(dv + x), _mm_packus_epi16(QuarterPlus128(gy), zero));
+  }
+  for (; x < w; ++x) scalar(x);
+}
+
+}  // namespace
+
 void ComputeSobel8(const cv::Mat& grey, cv::Mat* du, cv::Mat* dv) {
-  cv::Mat gx, gy;
-  // Both 3x3 Sobel derivatives (CV_16S) in one pass.
-  cv::spatialGradient(grey, gx, gy, 3, cv::BORDER_REPLICATE);
-  // 3x3 Sobel spans +-1020; a quarter of it plus 128, saturated, keeps the sign
-  // and the usual range of texture gradients in 8 bits.
-  gx.convertTo(*du, CV_8U, 0.25, 128.0);
-  gy.convertTo(*dv, CV_8U, 0.25, 128.0);
+  ASV_CHECK(grey.type() == CV_8UC1 && !grey.empty(), "ComputeSobel8: needs a non-empty CV_8UC1 image");
+  du->create(grey.size(), CV_8UC1);
+  dv->create(grey.size(), CV_8UC1);
+  const int h = grey.rows;
+  for (int y = 0; y < h; ++y) {
+    Sobel8Row(grey.ptr<std::uint8_t>(std::max(y - 1, 0)), grey.ptr<std::uint8_t>(y),
+              grey.ptr<std::uint8_t>(std::min(y + 1, h - 1)), grey.cols, du->ptr<std::uint8_t>(y),
+              dv->ptr<std::uint8_t>(y));
+  }
 }
 
 Descriptor DescriptorAt(const cv::Mat& du, const cv::Mat& dv, int u, int v) {

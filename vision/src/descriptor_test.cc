@@ -10,6 +10,9 @@
 #include <utility>
 #include <vector>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "stereo_matcher_testdata.h"
 
 namespace asv::vision {
@@ -34,6 +37,35 @@ TEST(Descriptor, BytesAreTheSobelSamplesOfThePatternRowByRowUpToTheBorder) {
         }
         ASSERT_EQ(k, kDescriptorBytes);
       }
+    }
+  }
+}
+
+TEST(Descriptor, Sobel8EqualsOpenCvsSpatialGradientQuarteredPlus128) {
+  // Sizes around the 8-column vector step and the 10-column scalar cut-off;
+  // a smooth random texture, a 0 / 255 pattern (saturation and quarters that
+  // end in .5) and white noise.
+  for (const cv::Size size : {cv::Size(1, 1), cv::Size(3, 2), cv::Size(9, 5), cv::Size(10, 7),
+                              cv::Size(17, 9), cv::Size(64, 33), cv::Size(1226, 37)}) {
+    for (int kind = 0; kind < 3; ++kind) {
+      cv::Mat img = testing::RandomTexture(size.width, size.height, 3 + kind);
+      if (kind == 2) {
+        cv::RNG rng(7);  // seeded: white noise hits every rounding residue
+        rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+      } else if (kind == 1) {
+        for (int v = 0; v < img.rows; ++v) {
+          for (int u = 0; u < img.cols; ++u) img.at<std::uint8_t>(v, u) = (u + v) % 7 < 3 ? 0 : 255;
+        }
+      }
+      cv::Mat gx, gy, du_ref, dv_ref, du, dv;
+      cv::spatialGradient(img, gx, gy, 3, cv::BORDER_REPLICATE);
+      gx.convertTo(du_ref, CV_8U, 0.25, 128.0);
+      gy.convertTo(dv_ref, CV_8U, 0.25, 128.0);
+      ComputeSobel8(img, &du, &dv);
+      ASSERT_EQ(du.type(), CV_8UC1);
+      ASSERT_EQ(du.size(), img.size());
+      EXPECT_EQ(cv::countNonZero(du != du_ref), 0) << size << " kind " << kind;
+      EXPECT_EQ(cv::countNonZero(dv != dv_ref), 0) << size << " kind " << kind;
     }
   }
 }

@@ -14,7 +14,12 @@
 
 namespace asv::vision {
 
-// The 8-bit Sobel images of a grey image (CV_8UC1): du / dv = clamp(sobel / 4 + 128).
+// The 8-bit Sobel images of a grey image (CV_8UC1, non-empty): du / dv =
+// clamp(sobel / 4 + 128) of the 3x3 Sobel x / y derivatives, borders
+// replicated, the quarter rounded half to even: exactly what cv::spatialGradient
+// followed by convertTo(CV_8U, 0.25, 128) gives, in one pass over the image
+// without 16-bit intermediates. du and dv are (re)allocated only when their
+// size or type differs. O(width x height).
 void ComputeSobel8(const cv::Mat& grey, cv::Mat* du, cv::Mat* dv);
 
 // The descriptor at integer pixel (u, v): bytes 2k and 2k + 1 are du and dv at
