@@ -1,12 +1,10 @@
-// Stereo egomotion: seeded P3P RANSAC + Ceres refinement (see egomotion.h).
+// Stereo egomotion: seeded P3P RANSAC + Levenberg-Marquardt refinement (see egomotion.h).
 #include "asv/vision/egomotion.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include <ceres/ceres.h>
-#include <ceres/rotation.h>
 #include <fmt/format.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -18,32 +16,6 @@ namespace asv::vision {
 namespace {
 
 using internal::Skew;
-
-// Pinhole reprojection of p_ref into one camera of the current rig; offset_x is
-// the camera's x position in the left camera frame (0 left, baseline right).
-struct ReprojectionCost {
-  ReprojectionCost(const Eigen::Vector3d& p, const Eigen::Vector2d& uv, const PinholeCamera& cam,
-                   double offset_x)
-      : p_(p), uv_(uv), fx_(cam.fx), fy_(cam.fy), cx_(cam.cx), cy_(cam.cy), offset_x_(offset_x) {}
-
-  template <typename T>
-  bool operator()(const T* angle_axis, const T* t, T* residual) const {
-    const T p[3] = {T(p_.x()), T(p_.y()), T(p_.z())};
-    T q[3];
-    ceres::AngleAxisRotatePoint(angle_axis, p, q);
-    q[0] += t[0] - T(offset_x_);
-    q[1] += t[1];
-    q[2] += t[2];
-    if (q[2] < T(1e-6)) q[2] = T(1e-6);  // behind the camera: huge residual, not NaN
-    residual[0] = T(fx_) * q[0] / q[2] + T(cx_) - T(uv_.x());
-    residual[1] = T(fy_) * q[1] / q[2] + T(cy_) - T(uv_.y());
-    return true;
-  }
-
-  Eigen::Vector3d p_;
-  Eigen::Vector2d uv_;
-  double fx_, fy_, cx_, cy_, offset_x_;
-};
 
 // Jacobian (2 x 6) of the projection of p_C (left-camera frame of the current
 // frame) into the camera at offset_x, for a left perturbation [rot; trans].
@@ -135,75 +107,134 @@ Matrix6d CameraMotionCovarianceToBody(const Matrix6d& cov_C, const Transform& T_
   return Ad * cov_C * Ad.transpose();
 }
 
+namespace {
+
+// The robust cost the refinement minimises, sum over the inliers and both
+// images of huber(|r|^2) / 2 with Ceres's HuberLoss (huber(s) = s for
+// s <= h^2, else 2 h sqrt(s) - h^2), and, when wanted, its Gauss-Newton normal
+// equations in the left perturbation [rotation; translation] with each
+// residual weighted by huber'(s) (the IRLS weight; Ceres's corrector reduces to
+// it for the Huber loss, whose second derivative is never positive).
+double RobustCost(const std::vector<MotionCorrespondence>& c, const std::vector<int>& inliers,
+                  const StereoRig& rig, double huber_px, const Transform& T, Matrix6d* H,
+                  Eigen::Matrix<double, 6, 1>* g) {
+  const double h2 = huber_px * huber_px;
+  double cost = 0.0;
+  if (H != nullptr) {
+    H->setZero();
+    g->setZero();
+  }
+  const PinholeCamera& k = rig.camera;
+  for (int i : inliers) {
+    const Eigen::Vector3d p_C = T * c[i].p_ref;
+    for (int cam = 0; cam < 2; ++cam) {
+      const double off = cam == 0 ? 0.0 : rig.baseline_m;
+      const Eigen::Vector2d& uv = cam == 0 ? c[i].left_cur : c[i].right_cur;
+      const double z = std::max(p_C.z(), 1e-6);  // behind the camera: huge residual, not NaN
+      const Eigen::Vector2d r(k.fx * (p_C.x() - off) / z + k.cx - uv.x(), k.fy * p_C.y() / z + k.cy - uv.y());
+      const double sq = r.squaredNorm();
+      const double w = sq <= h2 ? 1.0 : huber_px / std::sqrt(sq);
+      cost += 0.5 * (sq <= h2 ? sq : 2.0 * huber_px * std::sqrt(sq) - h2);
+      if (H == nullptr) continue;
+      const Eigen::Matrix<double, 2, 6> J = ProjectionJacobian(p_C, k, off);
+      H->noalias() += w * J.transpose() * J;
+      g->noalias() += w * J.transpose() * r;
+    }
+  }
+  return cost;
+}
+
+// Exp of a left perturbation [rotation (rad); translation (m)] applied to T:
+// p -> Exp(w) (T p) + t.
+Transform Perturb(const Eigen::Matrix<double, 6, 1>& xi, const Transform& T) {
+  const Eigen::Vector3d w = xi.head<3>();
+  const double angle = w.norm();
+  const Eigen::Matrix3d dR =
+      angle > 0.0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  return MakeTransform(dR * T.linear(), dR * T.translation() + xi.tail<3>());
+}
+
+}  // namespace
+
 void RefineEgomotion(const std::vector<MotionCorrespondence>& c, const std::vector<int>& inliers,
                      const StereoRig& rig, const EgomotionOptions& options,
                      const Transform& initial, EgomotionSummary* summary) {
   summary->initial_rms_px = RmsOver(c, inliers, rig, initial);
-  double angle_axis[3];
-  {
-    const Eigen::AngleAxisd aa(Eigen::Matrix3d(initial.linear()));
-    const Eigen::Vector3d v = aa.axis() * aa.angle();
-    angle_axis[0] = v.x();
-    angle_axis[1] = v.y();
-    angle_axis[2] = v.z();
-  }
-  double t[3] = {initial.translation().x(), initial.translation().y(), initial.translation().z()};
-
-  ceres::Problem problem;
-  for (int i : inliers) {
-    for (int cam = 0; cam < 2; ++cam) {
-      const double off = cam == 0 ? 0.0 : rig.baseline_m;
-      const Eigen::Vector2d& uv = cam == 0 ? c[i].left_cur : c[i].right_cur;
-      auto* cost = new ceres::AutoDiffCostFunction<ReprojectionCost, 2, 3, 3>(
-          new ReprojectionCost(c[i].p_ref, uv, rig.camera, off));
-      problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_px), angle_axis, t);
+  // Levenberg-Marquardt on the 6 motion parameters (the normal equations are
+  // 6 x 6: O(inliers) per iteration). Damping as Ceres's trust region:
+  // lambda times the diagonal, starting at 1e-4, scaled by the gain ratio on
+  // success and doubled-and-doubling on failure. Stops as Ceres's defaults do
+  // with function_tolerance 1e-8 and parameter_tolerance 1e-10: a relative cost
+  // decrease below 1e-8, a step below 1e-10 of the parameters, or a gradient
+  // below 1e-10.
+  Transform T = initial;
+  Matrix6d H;
+  Eigen::Matrix<double, 6, 1> g;
+  double cost = RobustCost(c, inliers, rig, options.huber_px, T, &H, &g);
+  double lambda = 1e-4, nu = 2.0;
+  bool converged = false, failed = false;
+  int it = 0;
+  while (it < options.max_refine_iterations) {
+    if (!std::isfinite(cost) || !H.allFinite()) {
+      failed = true;
+      break;
+    }
+    if (g.lpNorm<Eigen::Infinity>() <= 1e-10) {
+      converged = true;
+      break;
+    }
+    ++it;
+    Matrix6d A = H;
+    A.diagonal() += lambda * H.diagonal().cwiseMax(1e-6).cwiseMin(1e32);
+    const Eigen::Matrix<double, 6, 1> step = A.ldlt().solve(-g);
+    if (!step.allFinite()) {
+      failed = true;
+      break;
+    }
+    // The parameters' size: |[angle-axis; translation]|.
+    const double x_norm = std::hypot(Eigen::AngleAxisd(Eigen::Matrix3d(T.linear())).angle(), T.translation().norm());
+    if (step.norm() <= 1e-10 * (x_norm + 1e-10)) {
+      converged = true;
+      break;
+    }
+    const Transform T_new = Perturb(step, T);
+    Matrix6d H_new;
+    Eigen::Matrix<double, 6, 1> g_new;
+    const double cost_new = RobustCost(c, inliers, rig, options.huber_px, T_new, &H_new, &g_new);
+    const double predicted = -(g.dot(step) + 0.5 * step.dot(H * step));
+    const double gain = predicted > 0.0 ? (cost - cost_new) / predicted : -1.0;
+    if (std::isfinite(cost_new) && cost_new < cost && gain > 1e-3) {
+      const double decrease = (cost - cost_new) / cost;
+      T = T_new;
+      cost = cost_new;
+      H = H_new;
+      g = g_new;
+      lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * gain - 1.0, 3));
+      nu = 2.0;
+      if (decrease <= 1e-8) {
+        converged = true;
+        break;
+      }
+    } else {
+      lambda *= nu;
+      nu *= 2.0;
     }
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_refine_iterations;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  so.num_threads = 1;
-  so.function_tolerance = 1e-8;
-  so.parameter_tolerance = 1e-10;
-  ceres::Solver::Summary cs;
-  ceres::Solve(so, &problem, &cs);
-
-  Eigen::Vector3d aa(angle_axis[0], angle_axis[1], angle_axis[2]);
-  const double angle = aa.norm();
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  if (angle > 1e-15) R = Eigen::AngleAxisd(angle, aa / angle).toRotationMatrix();
-  const Transform T = MakeTransform(R, Eigen::Vector3d(t[0], t[1], t[2]));
 
   summary->T_C_Cref = T;
-  summary->refine_iterations = static_cast<int>(cs.iterations.size());
+  summary->refine_iterations = it;
   summary->final_rms_px = RmsOver(c, inliers, rig, T);
-  if (cs.termination_type == ceres::CONVERGENCE) {
-    summary->termination = EgomotionTermination::kConverged;
-  } else if (cs.termination_type == ceres::NO_CONVERGENCE) {
-    summary->termination = EgomotionTermination::kMaxIterations;
-  } else {
+  if (failed) {
     summary->termination = EgomotionTermination::kRefinementFailed;
-    summary->message = "ceres: " + cs.message;
+    summary->message = "refinement: a non-finite cost or step";
     return;
   }
+  summary->termination = converged ? EgomotionTermination::kConverged : EgomotionTermination::kMaxIterations;
 
-  // Gauss-Newton normal equations at the solution, residuals whitened by the
-  // pixel noise and weighted as the Huber loss weights them (IRLS weight).
-  Matrix6d H = Matrix6d::Zero();
-  const double inv_var = 1.0 / (options.pixel_sigma_px * options.pixel_sigma_px);
-  for (int i : inliers) {
-    const Eigen::Vector3d p_C = T * c[i].p_ref;
-    const Eigen::Vector2d e = ReprojectionErrors(c[i], rig, T);
-    for (int cam = 0; cam < 2; ++cam) {
-      const double off = cam == 0 ? 0.0 : rig.baseline_m;
-      const double r = cam == 0 ? e.x() : e.y();
-      const double w = r <= options.huber_px ? 1.0 : options.huber_px / r;
-      const Eigen::Matrix<double, 2, 6> J = ProjectionJacobian(p_C, rig.camera, off);
-      H.noalias() += w * inv_var * J.transpose() * J;
-    }
-  }
+  // The covariance: the Gauss-Newton normal equations at the solution (H is
+  // the last accepted T's, each residual IRLS-weighted by the Huber loss),
+  // residuals whitened by the pixel noise.
+  H *= 1.0 / (options.pixel_sigma_px * options.pixel_sigma_px);
   Eigen::LDLT<Matrix6d> ldlt(H);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().array() > 1e-12).all()) {
     summary->termination = EgomotionTermination::kRefinementFailed;

@@ -91,7 +91,7 @@ TEST(Egomotion, SameSeedGivesTheSameEstimate) {
   EXPECT_TRUE(a.T_C_Cref.isApprox(b.T_C_Cref, 0.0));
 }
 
-TEST(Egomotion, CeresRefinementConvergesFromAPerturbedStart) {
+TEST(Egomotion, RefinementConvergesFromAPerturbedStart) {
   const StereoRig rig = StereoRig::Default();
   const Transform T_true = TestMotion();
   const Scene s = MakeScene(rig, T_true, 100, 0.0, 0.0, 5);
@@ -111,6 +111,52 @@ TEST(Egomotion, CeresRefinementConvergesFromAPerturbedStart) {
   EXPECT_LT(r.final_rms_px, 1e-5);
   EXPECT_LT(RotErrDeg(r.T_C_Cref, T_true), 1e-5);
   EXPECT_LT((r.T_C_Cref.translation() - T_true.translation()).norm(), 1e-6);
+}
+
+// The refinement's objective: sum over both images of Ceres's HuberLoss of the
+// squared reprojection error, halved.
+double HuberCost(const std::vector<MotionCorrespondence>& c, const StereoRig& rig, const Transform& T,
+                 double h) {
+  double cost = 0.0;
+  for (const MotionCorrespondence& m : c) {
+    const Eigen::Vector2d e = ReprojectionErrors(m, rig, T);
+    for (double r : {e.x(), e.y()}) cost += 0.5 * (r <= h ? r * r : 2.0 * h * r - h * h);
+  }
+  return cost;
+}
+
+TEST(Egomotion, RefinementEndsAtAMinimumOfTheRobustCostWithOutliersAmongTheInliers) {
+  // Noisy observations with 10 % gross outliers all passed as inliers, from a
+  // start 1 deg and 4 cm off: the Huber loss keeps the outliers from
+  // dominating, and no small step from the result
+  // (0.01 mrad, 0.01 mm along each axis, both signs) lowers the cost.
+  const StereoRig rig = StereoRig::Default();
+  const Transform T_true = TestMotion();
+  const Scene s = MakeScene(rig, T_true, 150, 0.5, 0.1, 31);
+  std::vector<int> all(s.corr.size());
+  for (int i = 0; i < static_cast<int>(all.size()); ++i) all[i] = i;
+  const Transform start =
+      MakeTransform(Eigen::Quaterniond(Eigen::AngleAxisd(DegToRad(1.0), Eigen::Vector3d::UnitY())),
+                    Eigen::Vector3d(0.02, -0.01, 0.03)) * T_true;
+  EgomotionOptions o;
+  EgomotionSummary r;
+  RefineEgomotion(s.corr, all, rig, o, start, &r);
+  ASSERT_TRUE(r.IsUsable()) << r.message;
+  EXPECT_EQ(r.termination, EgomotionTermination::kConverged);
+  EXPECT_LT(RotErrDeg(r.T_C_Cref, T_true), 0.5);
+  EXPECT_LT((r.T_C_Cref.translation() - T_true.translation()).norm(), 0.02);
+  const double cost = HuberCost(s.corr, rig, r.T_C_Cref, o.huber_px);
+  for (int axis = 0; axis < 6; ++axis) {
+    for (double sign : {-1.0, 1.0}) {
+      Eigen::Vector3d w = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
+      (axis < 3 ? w : t)[axis % 3] = sign * 1e-5;
+      const Transform step = MakeTransform(Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.normalized())), t);
+      EXPECT_GE(HuberCost(s.corr, rig, (axis < 3 ? step : MakeTransform(Eigen::Matrix3d::Identity(), t)) * r.T_C_Cref,
+                          o.huber_px),
+                cost * (1.0 - 1e-9))
+          << "axis " << axis << " sign " << sign;
+    }
+  }
 }
 
 TEST(Egomotion, CovarianceBoundsTheActualError) {

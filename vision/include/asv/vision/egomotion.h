@@ -2,10 +2,11 @@
 // triangulated there) and the current rectified stereo frame (observations in
 // both images): seeded RANSAC on minimal 3-point sets
 // (P3P in the left image, scored in both images), then refinement of the motion
-// over the inliers with Ceres and a robust (Huber) loss minimising the
-// reprojection error in the left and the right image at the current frame; the
-// covariance of the estimate comes from the Gauss-Newton normal equations at the
-// solution. The paper runs libviso2 [6] for this step; the structure (minimal
+// over the inliers by Levenberg-Marquardt (Ceres's trust-region strategy, on the
+// 6 x 6 normal equations: O(inliers) per iteration) with a robust (Huber) loss
+// minimising the reprojection error in the left and the right image at the
+// current frame; the covariance of the estimate comes from the Gauss-Newton
+// normal equations at the solution. The paper runs libviso2 [6] for this step; the structure (minimal
 // sets, RANSAC, refinement over inliers in both images) is libviso2's, with P3P
 // instead of its Gauss-Newton-from-zero minimal solver so that large motions
 // (relocalisation) go through the same code.
@@ -49,7 +50,7 @@ struct EgomotionOptions {
   double min_inlier_ratio = 0.0;      // fraction of correspondences; 0 disables
   double huber_px = 1.0;              // robust loss scale of the refinement
   double pixel_sigma_px = 0.5;        // measurement noise for the covariance
-  int max_refine_iterations = 15;     // Ceres Levenberg-Marquardt iterations
+  int max_refine_iterations = 15;     // Levenberg-Marquardt iterations (steps tried)
   // Points with depth beyond this (metres, reference frame) are ignored: their
   // stereo depth is too uncertain to constrain translation.
   double max_depth_m = 40.0;
@@ -58,11 +59,11 @@ struct EgomotionOptions {
 };
 
 enum class EgomotionTermination {
-  kConverged,                 // refinement met Ceres's tolerances
+  kConverged,                 // refinement met its tolerances (RefineEgomotion)
   kMaxIterations,             // refinement hit its iteration bound; result usable
   kTooFewCorrespondences,     // fewer than 3 valid correspondences
   kTooFewInliers,             // best RANSAC hypothesis below min_inliers
-  kRefinementFailed,          // the solver reported a failure
+  kRefinementFailed,          // a non-finite cost or step, or singular normal equations
 };
 const char* ToString(EgomotionTermination t);
 
@@ -77,7 +78,7 @@ struct EgomotionSummary {
   int num_correspondences = 0;
   int num_inliers = 0;
   int ransac_iterations = 0;
-  int refine_iterations = 0;
+  int refine_iterations = 0;   // Levenberg-Marquardt steps tried (last refinement)
   double initial_rms_px = 0.0;  // over the inliers, before refinement
   double final_rms_px = 0.0;    // after refinement
   std::vector<int> inliers;     // indices into the correspondence list
@@ -97,7 +98,7 @@ EgomotionSummary EstimateEgomotion(const std::vector<MotionCorrespondence>& corr
                                    const StereoRig& rig, const EgomotionOptions& options,
                                    const Transform* prior_T_C_Cref = nullptr);
 
-// Refinement alone: Ceres over the given correspondences (all treated as inliers)
+// Refinement alone: Levenberg-Marquardt over the given correspondences (all treated as inliers)
 // from `initial_T_C_Cref`. Fills T_C_Cref, covariance, refine_iterations, rms
 // figures and termination of `summary`.
 void RefineEgomotion(const std::vector<MotionCorrespondence>& correspondences,
