@@ -337,18 +337,21 @@ EgomotionSummary EstimateEgomotion(const std::vector<MotionCorrespondence>& c,
     return s;
   }
 
-  // Refine on the RANSAC inliers, re-collect inliers with the refined motion, and
-  // refine once more (the refined motion usually admits a few more points).
+  // Refine on the RANSAC inliers, then re-collect the inliers at the refined
+  // motion and refine again until the set is the one the returned motion
+  // admits (each refined motion usually admits a few more points): at most
+  // kMaxRecollections times (snippet_a needs at most 3, noisy synthetic scenes
+  // with 20 % outliers 5), so at most 9 refinements.
+  constexpr int kMaxRecollections = 8;
   RefineEgomotion(c, best_inliers, rig, options, best_T, &s);
   const double first_initial_rms = s.initial_rms_px;
-  if (s.IsUsable()) {
+  for (int round = 0; round < kMaxRecollections && s.IsUsable(); ++round) {
     double cost = 0.0;
     CollectInliers(c, valid, rig, s.T_C_Cref, options.inlier_threshold_px, &inl, &cost);
-    if (static_cast<int>(inl.size()) >= min_needed && inl != best_inliers) {
-      best_inliers = inl;
-      RefineEgomotion(c, best_inliers, rig, options, s.T_C_Cref, &s);
-      s.initial_rms_px = first_initial_rms;
-    }
+    if (static_cast<int>(inl.size()) < min_needed || inl == best_inliers) break;
+    best_inliers = inl;
+    RefineEgomotion(c, best_inliers, rig, options, s.T_C_Cref, &s);
+    s.initial_rms_px = first_initial_rms;
   }
   s.inliers = best_inliers;
   s.num_inliers = static_cast<int>(best_inliers.size());

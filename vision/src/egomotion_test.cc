@@ -186,6 +186,26 @@ TEST(Egomotion, CovarianceBoundsTheActualError) {
   EXPECT_LT(mean, 6.0 * 3.0);
 }
 
+TEST(Egomotion, InliersAreTheCorrespondencesWithinTheThresholdOfTheReturnedMotion) {
+  // Noisy scenes with gross outliers: the returned inlier set is exactly the
+  // correspondences whose reprojection error under the returned motion is
+  // below inlier_threshold_px in both images (the motion was refined on the
+  // set it admits, not on the set of an earlier estimate).
+  const StereoRig rig = StereoRig::Default();
+  const Transform T_true = TestMotion();
+  EgomotionOptions o;
+  for (int k = 0; k < 20; ++k) {
+    const Scene s = MakeScene(rig, T_true, 150, 0.9, 0.2, 200 + k);
+    const EgomotionSummary r = EstimateEgomotion(s.corr, rig, o);
+    ASSERT_TRUE(r.IsUsable()) << r.message;
+    std::vector<int> within;
+    for (int i = 0; i < static_cast<int>(s.corr.size()); ++i) {
+      if (ReprojectionErrors(s.corr[i], rig, r.T_C_Cref).maxCoeff() < o.inlier_threshold_px) within.push_back(i);
+    }
+    EXPECT_EQ(r.inliers, within) << "scene " << k;
+  }
+}
+
 TEST(Egomotion, TooFewCorrespondencesIsNotUsable) {
   const StereoRig rig = StereoRig::Default();
   const Scene s = MakeScene(rig, TestMotion(), 2, 0.0, 0.0, 1);

@@ -92,7 +92,11 @@ struct EgomotionSummary {
 };
 
 // RANSAC + refinement. `prior_T_C_Cref`, when given, is scored as one extra
-// hypothesis before the random samples (a motion prediction).
+// hypothesis before the random samples (a motion prediction). The inliers
+// returned are the correspondences within inlier_threshold_px of the returned
+// motion in both images: after RANSAC the set is re-collected at the refined
+// motion and refined on again until it no longer changes (at most 8 times;
+// each refinement O(inliers) per iteration).
 // Precondition: rig.Validate() is ok and options.Validate() is ok.
 EgomotionSummary EstimateEgomotion(const std::vector<MotionCorrespondence>& correspondences,
                                    const StereoRig& rig, const EgomotionOptions& options,
