@@ -227,7 +227,9 @@ Result<StereoFeatures> ExtractStereoFeatures(const cv::Mat& left, const cv::Mat&
   }
   auto l = ExtractFeatures(left, options);
   if (!l.ok()) return l.status();
-  auto r = ExtractFeatures(right, options);
+  FeatureOptions right_options = options;
+  right_options.subpixel = false;
+  auto r = ExtractFeatures(right, right_options);
   if (!r.ok()) return r.status();
   return StereoFeatures{std::move(l).value(), std::move(r).value()};
 }

@@ -82,6 +82,33 @@ TEST(Features, BucketingKeepsAtMostTheBudgetPerCellAndCoversTheImage) {
   EXPECT_EQ(f->descriptors.size(), f->features.size());
 }
 
+TEST(Features, StereoFeaturesOfTheRightImageAreTheIntegerFeaturesOfAnExtractionWithoutSubpixel) {
+  const cv::Mat left = testing::RandomTexture(320, 240, 3), right = testing::RandomTexture(320, 240, 4);
+  FeatureOptions o;
+  auto s = ExtractStereoFeatures(left, right, o);
+  ASSERT_TRUE(s.ok());
+  auto l = ExtractFeatures(left, o);
+  o.subpixel = false;
+  auto r = ExtractFeatures(right, o);
+  ASSERT_TRUE(l.ok() && r.ok());
+  ASSERT_EQ(s->left.features.size(), l->features.size());
+  ASSERT_EQ(s->right.features.size(), r->features.size());
+  ASSERT_GT(r->features.size(), 100u);
+  int fractional_left = 0;
+  for (std::size_t i = 0; i < l->features.size(); ++i) {
+    EXPECT_EQ(s->left.features[i].uv, l->features[i].uv);
+    if (l->features[i].uv != Eigen::Vector2d(l->features[i].u, l->features[i].v)) ++fractional_left;
+  }
+  EXPECT_GT(fractional_left, 0);  // the left image keeps its sub-pixel fit
+  for (std::size_t i = 0; i < r->features.size(); ++i) {
+    const Feature& f = s->right.features[i];
+    EXPECT_EQ(f.uv, Eigen::Vector2d(f.u, f.v));
+    EXPECT_EQ(f.u, r->features[i].u);
+    EXPECT_EQ(f.v, r->features[i].v);
+    EXPECT_EQ(s->right.descriptors[i].bytes, r->descriptors[i].bytes);
+  }
+}
+
 TEST(Features, FallbackThresholdFillsOnlyBucketsWithoutStrongCorners) {
   // Left half: full-contrast texture; right half: the same at 1/12 contrast
   // (grey levels about 119..137), whose FAST scores fall below 12.

@@ -79,7 +79,10 @@ struct StereoFeatures {
 // is empty, not CV_8UC1, or smaller than 2 * border_px + 1 in either direction.
 Result<ImageFeatures> ExtractFeatures(const cv::Mat& grey, const FeatureOptions& options);
 
-// Both images of a rectified pair (same size, CV_8UC1).
+// Both images of a rectified pair (same size, CV_8UC1). The right image's
+// features keep their integer positions (uv = (u, v), no sub-pixel fit): the
+// matchers read only a right feature's integer pixel and refine a right match
+// on the left feature's row.
 Result<StereoFeatures> ExtractStereoFeatures(const cv::Mat& left, const cv::Mat& right,
                                              const FeatureOptions& options);
 
