@@ -167,8 +167,9 @@ Status FeatureOptions::Validate() const {
   if (fallback_fast_threshold < 0 || fallback_fast_threshold >= fast_threshold) {
     return Status::InvalidInput("FeatureOptions.fallback_fast_threshold must be 0 or in [1, fast_threshold)");
   }
-  if (bucket_width_px < 4 || bucket_height_px < 4 || max_per_bucket < 1) {
-    return Status::InvalidInput("FeatureOptions: buckets must be >= 4 px and keep >= 1 feature");
+  if (bucket_width_px < 4 || bucket_height_px < 4 || max_per_bucket < 1 || right_max_per_bucket < 0) {
+    return Status::InvalidInput(
+        "FeatureOptions: buckets must be >= 4 px and keep >= 1 feature (right_max_per_bucket >= 0, 0: the same)");
   }
   if (border_px < kDescriptorRadiusPx + 3) {
     return Status::InvalidInput("FeatureOptions.border_px must be at least 8 (descriptor + refinement)");
@@ -228,6 +229,7 @@ Result<StereoFeatures> ExtractStereoFeatures(const cv::Mat& left, const cv::Mat&
   auto l = ExtractFeatures(left, options);
   if (!l.ok()) return l.status();
   FeatureOptions right_options = options;
+  if (options.right_max_per_bucket > 0) right_options.max_per_bucket = options.right_max_per_bucket;
   right_options.subpixel = false;
   auto r = ExtractFeatures(right, right_options);
   if (!r.ok()) return r.status();

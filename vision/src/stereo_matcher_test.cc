@@ -109,6 +109,37 @@ TEST(Features, StereoFeaturesOfTheRightImageAreTheIntegerFeaturesOfAnExtractionW
   }
 }
 
+TEST(Features, TheRightImageIsBucketedWithItsOwnCap) {
+  // The same texture in both images: each 40 x 40 cell holds more than 8
+  // corners, so the left image keeps 5 per cell and the right one 8.
+  const cv::Mat img = testing::RandomTexture(320, 240, 3);
+  FeatureOptions o;
+  o.bucket_width_px = o.bucket_height_px = 40;
+  o.max_per_bucket = 5;
+  o.right_max_per_bucket = 8;
+  auto s = ExtractStereoFeatures(img, img, o);
+  ASSERT_TRUE(s.ok());
+  const auto counts = [](const ImageFeatures& f) {
+    std::vector<int> count(8 * 6, 0);
+    for (const Feature& p : f.features) ++count[(p.v / 40) * 8 + p.u / 40];
+    return count;
+  };
+  const std::vector<int> left = counts(s->left), right = counts(s->right);
+  for (std::size_t c = 0; c < left.size(); ++c) {
+    EXPECT_EQ(left[c], 5) << "cell " << c;
+    EXPECT_EQ(right[c], 8) << "cell " << c;
+  }
+  // The right features are a superset of the left ones: the 5 strongest of a
+  // cell are among its 8 strongest.
+  std::size_t found = 0;
+  for (const Feature& l : s->left.features) {
+    for (const Feature& r : s->right.features) found += (r.u == l.u && r.v == l.v);
+  }
+  EXPECT_EQ(found, s->left.features.size());
+  o.right_max_per_bucket = -1;
+  EXPECT_FALSE(ExtractStereoFeatures(img, img, o).ok());
+}
+
 TEST(Features, FallbackThresholdFillsOnlyBucketsWithoutStrongCorners) {
   // Left half: full-contrast texture; right half: the same at 1/12 contrast
   // (grey levels about 119..137), whose FAST scores fall below 12.

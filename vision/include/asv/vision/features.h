@@ -48,6 +48,15 @@ struct FeatureOptions {
   int bucket_width_px = 32;
   int bucket_height_px = 32;
   int max_per_bucket = 6;
+  // The per-bucket cap of the right image of a stereo pair
+  // (ExtractStereoFeatures); 0: max_per_bucket. The right image's features are
+  // where the stereo legs look for a left feature's partner (and the start of
+  // the leg back to the left image for the partners found): a partner is found
+  // only when the right image's own bucketing kept it, among the other corners
+  // that the disparity shift brings into its cell and with a FAST score that
+  // differs from the left one by noise. More right features raise that chance
+  // without starting more matches.
+  int right_max_per_bucket = 0;
   // Features closer than this to the image border are dropped (the descriptor
   // pattern reaches 5 px plus 1 px of Sobel support, plus refinement steps).
   int border_px = 8;
@@ -80,7 +89,7 @@ struct StereoFeatures {
 Result<ImageFeatures> ExtractFeatures(const cv::Mat& grey, const FeatureOptions& options);
 
 // Both images of a rectified pair (same size, CV_8UC1). The right image's
-// features keep their integer positions (uv = (u, v), no sub-pixel fit): the
+// features are bucketed with right_max_per_bucket and keep their integer positions (uv = (u, v), no sub-pixel fit): the
 // matchers read only a right feature's integer pixel and refine a right match
 // on the left feature's row.
 Result<StereoFeatures> ExtractStereoFeatures(const cv::Mat& left, const cv::Mat& right,
