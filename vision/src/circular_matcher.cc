@@ -41,14 +41,12 @@ int SearchWindow(const ImageFeatures& from, int i, const ImageFeatures& to, cons
                  std::uint32_t* distance) {
   const Feature& f = from.features[i];
   const Descriptor& d = from.descriptors[i];
-  const double a0 = f.u + u_lo, a1 = f.u + u_hi, b0 = f.v + v_lo, b1 = f.v + v_hi;
+  // Integer pixels inside the window: [ceil(lo), floor(hi)] on each axis.
+  const int u0 = static_cast<int>(std::ceil(f.u + u_lo)), u1 = static_cast<int>(std::floor(f.u + u_hi));
+  const int v0 = static_cast<int>(std::ceil(f.v + v_lo)), v1 = static_cast<int>(std::floor(f.v + v_hi));
   Best best;
-  index.ForEach(static_cast<int>(std::floor(a0)), static_cast<int>(std::ceil(a1)),
-                static_cast<int>(std::floor(b0)), static_cast<int>(std::ceil(b1)), [&](int j) {
-                  const Feature& g = to.features[j];
-                  if (g.u < a0 || g.u > a1 || g.v < b0 || g.v > b1) return;
-                  best.Offer(j, DescriptorDistance(d, to.descriptors[j]));
-                });
+  if (u0 > u1 || v0 > v1) return -1;
+  index.ForEachIn(u0, u1, v0, v1, [&](int j) { best.Offer(j, DescriptorDistance(d, to.descriptors[j])); });
   if (best.index < 0 || best.distance > static_cast<std::uint32_t>(max_distance)) return -1;
   *distance = best.distance;
   return best.index;

@@ -15,6 +15,11 @@
 namespace asv::vision::internal {
 
 // Features bucketed into cells of cell_w x cell_h pixels (integer positions).
+// Each cell's entries hold the feature's index and integer pixel side by side,
+// so a search reads its candidates' positions from contiguous memory and
+// touches a feature (its descriptor) only when it lies in the window.
+// Precondition: feature pixels fit in 16 bits (core/camera.h bounds the image
+// side well below 32768).
 class GridIndex {
  public:
   GridIndex(const ImageFeatures& f, int cell_w, int cell_h)
@@ -28,7 +33,8 @@ class GridIndex {
     items_.resize(f.features.size());
     std::vector<int> fill(start_.begin(), start_.end() - 1);
     for (int i = 0; i < static_cast<int>(f.features.size()); ++i) {
-      items_[fill[Cell(f.features[i].u, f.features[i].v)]++] = i;
+      const Feature& p = f.features[i];
+      items_[fill[Cell(p.u, p.v)]++] = {i, static_cast<std::int16_t>(p.u), static_cast<std::int16_t>(p.v)};
     }
   }
 
@@ -36,6 +42,25 @@ class GridIndex {
   // (the caller checks exact bounds).
   template <typename Fn>
   void ForEach(int u0, int u1, int v0, int v1, Fn&& fn) const {
+    ForEachItem(u0, u1, v0, v1, [&](const Item& it) { fn(it.index); });
+  }
+
+  // Calls fn(index) for every feature at an integer pixel in [u0, u1] x [v0, v1]
+  // (inclusive), in the order ForEach visits them.
+  template <typename Fn>
+  void ForEachIn(int u0, int u1, int v0, int v1, Fn&& fn) const {
+    ForEachItem(u0, u1, v0, v1, [&](const Item& it) {
+      if (it.u >= u0 && it.u <= u1 && it.v >= v0 && it.v <= v1) fn(it.index);
+    });
+  }
+
+ private:
+  struct Item {
+    int index;
+    std::int16_t u, v;
+  };
+  template <typename Fn>
+  void ForEachItem(int u0, int u1, int v0, int v1, Fn&& fn) const {
     const int cx0 = std::clamp(u0 / cw_, 0, nx_ - 1), cx1 = std::clamp(u1 / cw_, 0, nx_ - 1);
     const int cy0 = std::clamp(v0 / ch_, 0, ny_ - 1), cy1 = std::clamp(v1 / ch_, 0, ny_ - 1);
     if (u1 < 0 || v1 < 0 || u0 > nx_ * cw_ || v0 > ny_ * ch_) return;
@@ -46,14 +71,12 @@ class GridIndex {
       }
     }
   }
-
- private:
   int Cell(int u, int v) const {
     return std::clamp(v / ch_, 0, ny_ - 1) * nx_ + std::clamp(u / cw_, 0, nx_ - 1);
   }
   int cw_, ch_, nx_, ny_;
   std::vector<int> start_;
-  std::vector<int> items_;
+  std::vector<Item> items_;
 };
 
 // Best and second-best candidate of a search.
