@@ -9,6 +9,7 @@
 #include <set>
 
 #include "asv/core/random.h"
+#include "stereo_matcher_internal.h"
 #include "stereo_matcher_testdata.h"
 
 namespace asv::vision {
@@ -29,6 +30,31 @@ FourImages MakeFourImages() {
   FourImages f{*ExtractStereoFeatures(l0, r0, FeatureOptions{}),
                *ExtractStereoFeatures(l1, r1, FeatureOptions{})};
   return f;
+}
+
+TEST(GridIndex, ForEachInVisitsExactlyTheFeaturesInsideTheWindowInForEachsOrder) {
+  // Seeded random windows, some reaching past the image, over one image's
+  // features, for square and one-row cells.
+  const ImageFeatures f = *ExtractFeatures(testing::RandomTexture(320, 240, 8), FeatureOptions{});
+  ASSERT_GT(f.features.size(), 200u);
+  RandomStream rng(12);
+  for (const auto& [cw, ch] : {std::pair{32, 32}, std::pair{32, 1}, std::pair{7, 5}}) {
+    const internal::GridIndex index(f, cw, ch);
+    for (int k = 0; k < 200; ++k) {
+      const int u0 = static_cast<int>(rng.UniformInt(-40, 340)), v0 = static_cast<int>(rng.UniformInt(-40, 260));
+      const int u1 = u0 + static_cast<int>(rng.UniformInt(0, 130)), v1 = v0 + static_cast<int>(rng.UniformInt(0, 50));
+      std::vector<int> got, want;
+      index.ForEachIn(u0, u1, v0, v1, [&](int j) { got.push_back(j); });
+      index.ForEach(u0, u1, v0, v1, [&](int j) {
+        const Feature& p = f.features[j];
+        if (p.u >= u0 && p.u <= u1 && p.v >= v0 && p.v <= v1) want.push_back(j);
+      });
+      EXPECT_EQ(got, want);
+      std::size_t inside = 0;
+      for (const Feature& p : f.features) inside += p.u >= u0 && p.u <= u1 && p.v >= v0 && p.v <= v1;
+      EXPECT_EQ(got.size(), inside) << u0 << ".." << u1 << " x " << v0 << ".." << v1;
+    }
+  }
 }
 
 // Half-pixel-free shifts are recovered by the SAD parabola to about a quarter
