@@ -55,8 +55,13 @@ inline void Interpolate(const float* row, int i0, float a, int n, float* out) {
 // along row p.y of `to`, from column *u_to. False when a window would leave
 // the image, the window has no horizontal gradient, or the result is more
 // than max_shift_px from the start.
+// Working buffers of TrackAlongRow, reused across calls (sized on first use).
+struct RowTrackScratch {
+  std::vector<float> src, dst, t, tx, row;
+};
+
 bool TrackAlongRow(const cv::Mat& from, const cv::Mat& to, cv::Point2f p, float* u_to,
-                   const LkRefinementOptions& o) {
+                   const LkRefinementOptions& o, RowTrackScratch* scratch) {
   const int h = o.window_px / 2, n = 2 * h + 1;
   const int reach = static_cast<int>(std::ceil(o.max_shift_px)) + 2;  // search slack, pixels
   const float u0 = *u_to;
@@ -68,12 +73,18 @@ bool TrackAlongRow(const cv::Mat& from, const cv::Mat& to, cv::Point2f p, float*
       ct + lt > to.cols) {
     return false;
   }
-  std::vector<float> src, dst;
+  std::vector<float>& src = scratch->src;
+  std::vector<float>& dst = scratch->dst;
   BlendRows(from, p.y, h, cf, lf, &src);
   BlendRows(to, p.y, h, ct, lt, &dst);
   // Template rows at p.x - h - 1 .. p.x + h + 1 (one extra sample each side
   // for the central-difference gradient).
-  std::vector<float> t(static_cast<std::size_t>(n * n)), tx(t.size()), row(static_cast<std::size_t>(n + 2));
+  std::vector<float>& t = scratch->t;
+  std::vector<float>& tx = scratch->tx;
+  std::vector<float>& row = scratch->row;
+  t.resize(static_cast<std::size_t>(n * n));
+  tx.resize(t.size());
+  row.resize(static_cast<std::size_t>(n + 2));
   const float ax = p.x - static_cast<float>(px);
   double hessian = 0.0;
   for (int r = 0; r < n; ++r) {
@@ -137,6 +148,7 @@ void RefineQuadsLk(const LkImage& kf_left, const cv::Mat& kf_right, const LkImag
   }
   std::vector<bool> ok_lc;
   Track(kf_left, cur_left.image, start, &left_cur, o, &ok_lc);
+  RowTrackScratch scratch;
   std::size_t w = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!ok_lc[i]) continue;
@@ -144,8 +156,8 @@ void RefineQuadsLk(const LkImage& kf_left, const cv::Mat& kf_right, const LkImag
     // The current right guess keeps the descriptor disparity from the refined left.
     float u_rp = static_cast<float>(q.right_prev.x());
     float u_rc = left_cur[i].x - static_cast<float>(q.disparity_cur_px);
-    if (!TrackAlongRow(kf_left.image, kf_right, start[i], &u_rp, o) ||
-        !TrackAlongRow(cur_left.image, cur_right, left_cur[i], &u_rc, o)) {
+    if (!TrackAlongRow(kf_left.image, kf_right, start[i], &u_rp, o, &scratch) ||
+        !TrackAlongRow(cur_left.image, cur_right, left_cur[i], &u_rc, o, &scratch)) {
       continue;
     }
     q.disparity_prev_px = q.left_prev.x() - u_rp;
