@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <vector>
 
 #include "asv/core/check.h"
 
@@ -54,42 +55,50 @@ inline __m128i QuarterPlus128(__m128i s) {
 }
 
 // One output row of ComputeSobel8 from the input rows above (a), at (b) and
-// below (c) it, replicated at the image's top and bottom by the caller.
-void Sobel8Row(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t* c, int w,
-               std::uint8_t* du, std::uint8_t* dv) {
-  // Column x of the vertical smoothing a + 2b + c and difference c - a;
-  // columns -1 and w are replicated.
-  const auto at = [w](int x) { return std::clamp(x, 0, w - 1); };
-  const auto smooth = [&](int x) { return a[at(x)] + 2 * b[at(x)] + c[at(x)]; };
-  const auto diff = [&](int x) { return c[at(x)] - a[at(x)]; };
-  const auto scalar = [&](int x) {
-    du[x] = QuarterPlus128(smooth(x + 1) - smooth(x - 1));
-    dv[x] = QuarterPlus128(diff(x - 1) + 2 * diff(x) + diff(x + 1));
-  };
-  if (w < 10) {
-    for (int x = 0; x < w; ++x) scalar(x);
-    return;
-  }
-  scalar(0);
+// below (c) it, replicated at the image's top and bottom by the caller. Two
+// passes: the vertical smoothing a + 2b + c and difference c - a of every
+// column into s and d (16-bit, entry x + 1 for column x, columns -1 and w
+// replicated), then the horizontal difference of s and smoothing of d.
+// Precondition: s and d hold w + 2 entries.
+void Sobel8Row(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t* c, int w, std::int16_t* s,
+               std::int16_t* d, std::uint8_t* du, std::uint8_t* dv) {
   const __m128i zero = _mm_setzero_si128();
-  const auto load = [&](const std::uint8_t* p) {
-    return _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)), zero);
-  };
-  // Eight columns x .. x + 7 at a time, reading x - 1 .. x + 8 (inside the row).
-  int x = 1;
-  for (; x + 9 <= w; x += 8) {
-    __m128i s[3], d[3];
-    for (int k = 0; k < 3; ++k) {
-      const __m128i ra = load(a + x - 1 + k), rb = load(b + x - 1 + k), rc = load(c + x - 1 + k);
-      s[k] = _mm_add_epi16(_mm_add_epi16(ra, rc), _mm_add_epi16(rb, rb));
-      d[k] = _mm_sub_epi16(rc, ra);
-    }
-    const __m128i gx = _mm_sub_epi16(s[2], s[0]);
-    const __m128i gy = _mm_add_epi16(_mm_add_epi16(d[0], d[2]), _mm_add_epi16(d[1], d[1]));
+  int x = 0;
+  for (; x + 16 <= w; x += 16) {
+    const auto load = [x](const std::uint8_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + x)); };
+    const __m128i ra = load(a), rb = load(b), rc = load(c);
+    const auto store = [](std::int16_t* p, __m128i v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); };
+    const __m128i al = _mm_unpacklo_epi8(ra, zero), ah = _mm_unpackhi_epi8(ra, zero);
+    const __m128i bl = _mm_unpacklo_epi8(rb, zero), bh = _mm_unpackhi_epi8(rb, zero);
+    const __m128i cl = _mm_unpacklo_epi8(rc, zero), ch = _mm_unpackhi_epi8(rc, zero);
+    store(s + x + 1, _mm_add_epi16(_mm_add_epi16(al, cl), _mm_add_epi16(bl, bl)));
+    store(s + x + 9, _mm_add_epi16(_mm_add_epi16(ah, ch), _mm_add_epi16(bh, bh)));
+    store(d + x + 1, _mm_sub_epi16(cl, al));
+    store(d + x + 9, _mm_sub_epi16(ch, ah));
+  }
+  for (; x < w; ++x) {
+    s[x + 1] = static_cast<std::int16_t>(a[x] + 2 * b[x] + c[x]);
+    d[x + 1] = static_cast<std::int16_t>(c[x] - a[x]);
+  }
+  s[0] = s[1];
+  d[0] = d[1];
+  s[w + 1] = s[w];
+  d[w + 1] = d[w];
+  x = 0;
+  for (; x + 8 <= w; x += 8) {
+    const auto load = [x](const std::int16_t* p, int k) {
+      return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + x + k));
+    };
+    const __m128i gx = _mm_sub_epi16(load(s, 2), load(s, 0));
+    const __m128i d1 = load(d, 1);
+    const __m128i gy = _mm_add_epi16(_mm_add_epi16(load(d, 0), load(d, 2)), _mm_add_epi16(d1, d1));
     _mm_storel_epi64(reinterpret_cast<__m128i*>(du + x), _mm_packus_epi16(QuarterPlus128(gx), zero));
     _mm_storel_epi64(reinterpret_cast<__m128i*>(dv + x), _mm_packus_epi16(QuarterPlus128(gy), zero));
   }
-  for (; x < w; ++x) scalar(x);
+  for (; x < w; ++x) {
+    du[x] = QuarterPlus128(s[x + 2] - s[x]);
+    dv[x] = QuarterPlus128(d[x] + 2 * d[x + 1] + d[x + 2]);
+  }
 }
 
 }  // namespace
@@ -98,10 +107,11 @@ void ComputeSobel8(const cv::Mat& grey, cv::Mat* du, cv::Mat* dv) {
   ASV_CHECK(grey.type() == CV_8UC1 && !grey.empty(), "ComputeSobel8: needs a non-empty CV_8UC1 image");
   du->create(grey.size(), CV_8UC1);
   dv->create(grey.size(), CV_8UC1);
-  const int h = grey.rows;
+  const int h = grey.rows, w = grey.cols;
+  std::vector<std::int16_t> s(static_cast<std::size_t>(w + 2)), d(s.size());
   for (int y = 0; y < h; ++y) {
     Sobel8Row(grey.ptr<std::uint8_t>(std::max(y - 1, 0)), grey.ptr<std::uint8_t>(y),
-              grey.ptr<std::uint8_t>(std::min(y + 1, h - 1)), grey.cols, du->ptr<std::uint8_t>(y),
+              grey.ptr<std::uint8_t>(std::min(y + 1, h - 1)), w, s.data(), d.data(), du->ptr<std::uint8_t>(y),
               dv->ptr<std::uint8_t>(y));
   }
 }
