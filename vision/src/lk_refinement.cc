@@ -136,7 +136,7 @@ LkImage MakeLkImage(const cv::Mat& grey, const LkRefinementOptions& o) {
   return out;
 }
 
-void RefineQuadsLk(const LkImage& kf_left, const cv::Mat& kf_right, const LkImage& cur_left,
+void RefineQuadsLk(const LkImage& kf_left, const cv::Mat& kf_right, const cv::Mat& cur_left,
                    const cv::Mat& cur_right, const LkRefinementOptions& o, std::vector<QuadMatch>* quads) {
   ASV_CHECK(o.Validate().ok(), o.Validate().message());
   const std::size_t n = quads->size();
@@ -147,7 +147,7 @@ void RefineQuadsLk(const LkImage& kf_left, const cv::Mat& kf_right, const LkImag
     left_cur[i] = ToCv((*quads)[i].left_cur);
   }
   std::vector<bool> ok_lc;
-  Track(kf_left, cur_left.image, start, &left_cur, o, &ok_lc);
+  Track(kf_left, cur_left, start, &left_cur, o, &ok_lc);
   RowTrackScratch scratch;
   std::size_t w = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -157,7 +157,7 @@ void RefineQuadsLk(const LkImage& kf_left, const cv::Mat& kf_right, const LkImag
     float u_rp = static_cast<float>(q.right_prev.x());
     float u_rc = left_cur[i].x - static_cast<float>(q.disparity_cur_px);
     if (!TrackAlongRow(kf_left.image, kf_right, start[i], &u_rp, o, &scratch) ||
-        !TrackAlongRow(cur_left.image, cur_right, left_cur[i], &u_rc, o, &scratch)) {
+        !TrackAlongRow(cur_left, cur_right, left_cur[i], &u_rc, o, &scratch)) {
       continue;
     }
     q.disparity_prev_px = q.left_prev.x() - u_rp;

@@ -44,8 +44,10 @@ LkImage MakeLkImage(const cv::Mat& grey, const LkRefinementOptions& options);
 
 // Refines every quad in place; removes the quads whose legs fail (a window
 // leaving the image, a flat window, a shift beyond max_shift_px). `kf_left`
-// holds the keyframe's left image (the start of every leg but the last).
-void RefineQuadsLk(const LkImage& kf_left, const cv::Mat& kf_right, const LkImage& cur_left,
+// holds the keyframe's left image and pyramid (the start of every leg but the
+// last); the current frame's images are only tracked into (and the last leg's
+// start), so they need no pyramid.
+void RefineQuadsLk(const LkImage& kf_left, const cv::Mat& kf_right, const cv::Mat& cur_left,
                    const cv::Mat& cur_right, const LkRefinementOptions& options,
                    std::vector<QuadMatch>* quads);
 

@@ -43,7 +43,7 @@ TEST(LkRefinement, RecoversSubpixelFlowAndDisparityFromRoundedMatches) {
   }
   const std::size_t n = quads.size();
   const LkRefinementOptions o;
-  RefineQuadsLk(MakeLkImage(l0, o), r0, MakeLkImage(l1, o), r1, o, &quads);
+  RefineQuadsLk(MakeLkImage(l0, o), r0, l1, r1, o, &quads);
   // Bilinear shifts of a texture smoothed at 1 px, quantised to 8 bits: LK
   // converges to a few hundredths of a pixel where the gradient is strong; a
   // few features in nearly flat 3 x 3 blobs stay within 0.1 px. Both bounds are
@@ -96,7 +96,7 @@ TEST(LkRefinement, StereoLegsOnObliqueEdgesGiveTheTrueDisparity) {
   }
   const std::size_t n = quads.size();
   const LkRefinementOptions o;
-  RefineQuadsLk(MakeLkImage(l0, o), r0, MakeLkImage(l0, o), r0, o, &quads);
+  RefineQuadsLk(MakeLkImage(l0, o), r0, l0, r0, o, &quads);
   EXPECT_GT(quads.size(), 95 * n / 100);
   std::vector<double> errors;
   for (const QuadMatch& q : quads) {
@@ -128,7 +128,7 @@ TEST(LkRefinement, DropsQuadsWhoseDescriptorMatchIsFarFromTheIntensityMatch) {
   ASSERT_GT(quads.size(), 50u);
   const LkRefinementOptions o;
   const std::size_t n = quads.size();
-  RefineQuadsLk(MakeLkImage(l0, o), r0, MakeLkImage(l0, o), r0, o, &quads);
+  RefineQuadsLk(MakeLkImage(l0, o), r0, l0, r0, o, &quads);
   EXPECT_LT(quads.size(), n / 10);
 }
 

@@ -62,7 +62,7 @@ struct StereoOdometry::Window {
 struct StereoOdometry::Frame {
   Frame(const cv::Mat& l, const cv::Mat& r, StereoFeatures f) : left(l), right(r), features(std::move(f)) {}
 
-  // The LK image of the left image, built on first use.
+  // The left image's LK pyramid, built when the frame becomes a keyframe.
   const LkImage& Lk() {
     if (!lk) lk = MakeLkImage(left, lk_options);
     return *lk;
@@ -318,7 +318,7 @@ void StereoOdometry::MatchAndEstimate(Frame& f, const FlowPrediction* pred) cons
   auto t0 = Clock::now();
   f.quads = MatchCircular(keyframe_->features, f.features, options_.circular, pred);
   if (options_.refine_lk && !keyframe_->right.empty()) {
-    RefineQuadsLk(keyframe_->left_lk, keyframe_->right, f.Lk(), f.right, f.lk_options, &f.quads);
+    RefineQuadsLk(keyframe_->left_lk, keyframe_->right, f.left, f.right, f.lk_options, &f.quads);
   }
   f.step.num_circular_matches = static_cast<int>(f.quads.size());
   f.corr.clear();
