@@ -3,7 +3,6 @@
 #include "asv/vision/circular_matcher.h"
 
 #include <cmath>
-#include <limits>
 
 #include "stereo_matcher_internal.h"
 
@@ -20,9 +19,8 @@ Status CircularMatchOptions::Validate() const {
     return Status::InvalidInput("CircularMatchOptions: need 0 <= min_disparity_px < max_disparity_px");
   }
   if (search_radius_u_px < 1 || search_radius_v_px < 1 || max_distance <= 0 ||
-      !(closure_tolerance_px >= 0.0) || !prior_flow_px.allFinite() || !(min_stereo_ratio >= 1.0)) {
-    return Status::InvalidInput(
-        "CircularMatchOptions: radii >= 1, max_distance > 0, tolerance >= 0, min_stereo_ratio >= 1");
+      !(closure_tolerance_px >= 0.0) || !prior_flow_px.allFinite()) {
+    return Status::InvalidInput("CircularMatchOptions: radii >= 1, max_distance > 0, tolerance >= 0");
   }
   return Status::Ok();
 }
@@ -37,10 +35,9 @@ Status DescriptorMatchOptions::Validate() const {
 namespace {
 
 // Best feature of `to` inside the window [u + u_lo, u + u_hi] x [v + v_lo, v + v_hi]
-// around feature i of `from`; -1 when none, above max_distance, or (min_ratio >
-// 1) when the second best is less than min_ratio times worse.
+// around feature i of `from`; -1 when none or above max_distance.
 int SearchWindow(const ImageFeatures& from, int i, const ImageFeatures& to, const GridIndex& index,
-                 double u_lo, double u_hi, double v_lo, double v_hi, int max_distance, double min_ratio,
+                 double u_lo, double u_hi, double v_lo, double v_hi, int max_distance,
                  std::uint32_t* distance) {
   const Feature& f = from.features[i];
   const Descriptor& d = from.descriptors[i];
@@ -51,10 +48,6 @@ int SearchWindow(const ImageFeatures& from, int i, const ImageFeatures& to, cons
   if (u0 > u1 || v0 > v1) return -1;
   index.ForEachIn(u0, u1, v0, v1, [&](int j) { best.Offer(j, DescriptorDistance(d, to.descriptors[j])); });
   if (best.index < 0 || best.distance > static_cast<std::uint32_t>(max_distance)) return -1;
-  if (min_ratio > 1.0 && best.second != std::numeric_limits<std::uint32_t>::max() &&
-      static_cast<double>(best.second) < min_ratio * best.distance) {
-    return -1;
-  }
   *distance = best.distance;
   return best.index;
 }
@@ -92,19 +85,19 @@ std::vector<QuadMatch> MatchCircular(const StereoFeatures& prev, const StereoFea
     std::uint32_t d1 = 0, d2 = 0, d3 = 0, d4 = 0;
     // 1. prev-left -> prev-right: same row band, disparity range.
     const int j = SearchWindow(prev.left, i, prev.right, idx_prev_right, -o.max_disparity_px,
-                               -o.min_disparity_px, -tol, tol, o.max_distance, o.min_stereo_ratio, &d1);
+                               -o.min_disparity_px, -tol, tol, o.max_distance, &d1);
     if (j < 0) continue;
     // Expected flow of this point in the left and the right image.
     const Eigen::Vector2d flow_l = pred ? pred->flow_left_px[i] : o.prior_flow_px;
     const Eigen::Vector2d flow_r = pred ? pred->flow_right_px[i] : o.prior_flow_px;
     // 2. prev-right -> cur-right: motion window around the prior flow.
     const int k = SearchWindow(prev.right, j, cur.right, idx_cur_right, flow_r.x() - ru, flow_r.x() + ru,
-                               flow_r.y() - rv, flow_r.y() + rv, o.max_distance, 1.0, &d2);
+                               flow_r.y() - rv, flow_r.y() + rv, o.max_distance, &d2);
     if (k < 0) continue;
     // 3. cur-right -> cur-left: same row band, u_left = u_right + d.
     if (cache_cr_cl[k] == -2) {
       cache_cr_cl[k] = SearchWindow(cur.right, k, cur.left, idx_cur_left_rows, o.min_disparity_px,
-                                    o.max_disparity_px, -tol, tol, o.max_distance, o.min_stereo_ratio,
+                                    o.max_disparity_px, -tol, tol, o.max_distance,
                                     &cache_cr_cl_d[k]);
     }
     const int l = cache_cr_cl[k];
@@ -112,7 +105,7 @@ std::vector<QuadMatch> MatchCircular(const StereoFeatures& prev, const StereoFea
     d3 = cache_cr_cl_d[k];
     // 4. cur-left -> prev-left: back through the motion window.
     const int m = SearchWindow(cur.left, l, prev.left, idx_prev_left, -flow_l.x() - ru, -flow_l.x() + ru,
-                               -flow_l.y() - rv, -flow_l.y() + rv, o.max_distance, 1.0, &d4);
+                               -flow_l.y() - rv, -flow_l.y() + rv, o.max_distance, &d4);
     if (m < 0) continue;
     if (m != i && (prev.left.features[m].uv - prev.left.features[i].uv).norm() >
                       o.closure_tolerance_px) {

@@ -8,8 +8,6 @@
 #include <cmath>
 #include <set>
 
-#include <opencv2/core.hpp>
-
 #include "asv/core/random.h"
 #include "stereo_matcher_internal.h"
 #include "stereo_matcher_testdata.h"
@@ -76,44 +74,6 @@ TEST(CircularMatch, ClosedCirclesReportTheTrueFlowAndDisparity) {
   // Features within ~5 px of the border move out of view; most others close.
   EXPECT_GT(quads.size(), f.prev.left.features.size() / 2);
   for (const QuadMatch& q : quads) ExpectGeometry(q);
-}
-
-TEST(CircularMatch, StereoLegsOnARepeatedTextureAreAmbiguousAndRejected) {
-  // A texture repeating every 24 px along the rows: each stereo leg sees the
-  // true partner and its repeats 24 and 48 px further at almost the same SAD.
-  // Without the distinctiveness test circles close on repeats (a wrong
-  // disparity in both frames); with it those are dropped.
-  const cv::Mat strip = testing::RandomTexture(24, 240, 31);
-  cv::Mat l0;
-  cv::repeat(strip, 1, 14, l0);
-  l0 = l0(cv::Rect(0, 0, 320, 240)).clone();
-  const cv::Mat r0 = testing::Shift(l0, 6.5, 0.0);
-  const cv::Mat l1 = testing::Shift(l0, 0.0, 2.0), r1 = testing::Shift(l1, 6.5, 0.0);  // flow (0, -2)
-  const StereoFeatures prev = *ExtractStereoFeatures(l0, r0, FeatureOptions{});
-  const StereoFeatures cur = *ExtractStereoFeatures(l1, r1, FeatureOptions{});
-  // The temporal legs know the motion (2 px up) to 3 px: only the stereo
-  // legs can be ambiguous.
-  FlowPrediction pred;
-  pred.flow_left_px.assign(prev.left.features.size(), Eigen::Vector2d(0.0, -2.0));
-  pred.flow_right_px = pred.flow_left_px;
-  pred.radius_px = 3;
-  CircularMatchOptions o;
-  o.max_disparity_px = 60.0;
-  const auto wrong = [](const std::vector<QuadMatch>& quads) {
-    return std::count_if(quads.begin(), quads.end(), [](const QuadMatch& q) {
-      return std::abs(q.disparity_prev_px - 6.5) > 1.0 || std::abs(q.disparity_cur_px - 6.5) > 1.0;
-    });
-  };
-  o.min_stereo_ratio = 1.0;
-  const std::vector<QuadMatch> without = MatchCircular(prev, cur, o, &pred);
-  EXPECT_GE(wrong(without), 3);
-  o.min_stereo_ratio = CircularMatchOptions{}.min_stereo_ratio;
-  const std::vector<QuadMatch> with = MatchCircular(prev, cur, o, &pred);
-  EXPECT_EQ(wrong(with), 0);
-  EXPECT_LT(with.size(), without.size() / 5);
-  // The default keeps the circles of an unrepeated texture (the test above).
-  o.min_stereo_ratio = 0.9;
-  EXPECT_FALSE(o.Validate().ok());
 }
 
 TEST(CircularMatch, RejectsPlantedWrongMatches) {

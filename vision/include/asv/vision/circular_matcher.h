@@ -30,13 +30,6 @@ struct CircularMatchOptions {
   // Each leg keeps its best candidate only when its SAD is at most this, and the
   // patch found at each refined position too (see StereoMatchOptions).
   int max_distance = 1000;
-  // A stereo leg keeps its best candidate only when the second best on the
-  // row band is at least this factor worse (distinctiveness, as
-  // StereoMatchOptions::min_ratio; 1.0 disables it). On a repeated texture a
-  // neighbouring repeat fits as well; taken in both frames it closes the
-  // circle with the same wrong disparity, and a hovering or turning camera
-  // (no parallax) cannot reject it by its motion.
-  double min_stereo_ratio = 1.1;
   // The circle closes when the returned prev-left feature lies within this of
   // the starting one (pixels); 0 requires the very same feature.
   double closure_tolerance_px = 1.5;
