@@ -43,13 +43,13 @@ namespace asv::vision {
 struct OdometryOptions {
   // FAST 12 with a fallback to 6 in buckets without a strong corner (see
   // FeatureOptions), for low-contrast surfaces; 6 features per bucket in the
-  // left image, where each one starts a circular match, 9 in the right image,
+  // left image, where each one starts a circular match, 7 in the right image,
   // where they are the stereo legs' candidates (FeatureOptions::
   // right_max_per_bucket; bench/RESULTS.md, "VO speed and inliers").
   FeatureOptions features = [] {
     FeatureOptions f;
     f.fallback_fast_threshold = 6;
-    f.right_max_per_bucket = 9;
+    f.right_max_per_bucket = 7;
     return f;
   }();
   StereoMatchOptions stereo;
