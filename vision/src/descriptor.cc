@@ -3,7 +3,11 @@
 
 #include <emmintrin.h>
 
-#include <opencv2/imgproc.hpp>
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "asv/core/check.h"
 
 namespace asv::vision {
 namespace {
@@ -34,14 +38,82 @@ static_assert(kPattern[0].du == -3 && kPattern[0].dv == -5 && kPattern[3].du == 
 
 }  // namespace
 
+namespace {
+
+// clamp(s / 4 + 128) of 3x3 Sobel responses s in [-1020, 1020], the quotient
+// rounded half to even as cv::Mat::convertTo(CV_8U, 0.25, 128) rounds it: with
+// x = s + 512 = 4q + r, (x + 1 + (q & 1)) >> 2 is q, or q + 1 for r = 3 and for
+// r = 2 with q odd.
+inline std::uint8_t QuarterPlus128(int s) {
+  const int x = s + 512;
+  return static_cast<std::uint8_t>(std::clamp((x + 1 + ((x >> 2) & 1)) >> 2, 0, 255));
+}
+inline __m128i QuarterPlus128(__m128i s) {
+  const __m128i x = _mm_add_epi16(s, _mm_set1_epi16(512));
+  const __m128i odd = _mm_and_si128(_mm_srai_epi16(x, 2), _mm_set1_epi16(1));
+  return _mm_srai_epi16(_mm_add_epi16(_mm_add_epi16(x, _mm_set1_epi16(1)), odd), 2);
+}
+
+// One output row of ComputeSobel8 from the input rows above (a), at (b) and
+// below (c) it, replicated at the image's top and bottom by the caller. Two
+// passes: the vertical smoothing a + 2b + c and difference c - a of every
+// column into s and d (16-bit, entry x + 1 for column x, columns -1 and w
+// replicated), then the horizontal difference of s and smoothing of d.
+// Precondition: s and d hold w + 2 entries.
+void Sobel8Row(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t* c, int w, std::int16_t* s,
+               std::int16_t* d, std::uint8_t* du, std::uint8_t* dv) {
+  const __m128i zero = _mm_setzero_si128();
+  int x = 0;
+  for (; x + 16 <= w; x += 16) {
+    const auto load = [x](const std::uint8_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + x)); };
+    const __m128i ra = load(a), rb = load(b), rc = load(c);
+    const auto store = [](std::int16_t* p, __m128i v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); };
+    const __m128i al = _mm_unpacklo_epi8(ra, zero), ah = _mm_unpackhi_epi8(ra, zero);
+    const __m128i bl = _mm_unpacklo_epi8(rb, zero), bh = _mm_unpackhi_epi8(rb, zero);
+    const __m128i cl = _mm_unpacklo_epi8(rc, zero), ch = _mm_unpackhi_epi8(rc, zero);
+    store(s + x + 1, _mm_add_epi16(_mm_add_epi16(al, cl), _mm_add_epi16(bl, bl)));
+    store(s + x + 9, _mm_add_epi16(_mm_add_epi16(ah, ch), _mm_add_epi16(bh, bh)));
+    store(d + x + 1, _mm_sub_epi16(cl, al));
+    store(d + x + 9, _mm_sub_epi16(ch, ah));
+  }
+  for (; x < w; ++x) {
+    s[x + 1] = static_cast<std::int16_t>(a[x] + 2 * b[x] + c[x]);
+    d[x + 1] = static_cast<std::int16_t>(c[x] - a[x]);
+  }
+  s[0] = s[1];
+  d[0] = d[1];
+  s[w + 1] = s[w];
+  d[w + 1] = d[w];
+  x = 0;
+  for (; x + 8 <= w; x += 8) {
+    const auto load = [x](const std::int16_t* p, int k) {
+      return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + x + k));
+    };
+    const __m128i gx = _mm_sub_epi16(load(s, 2), load(s, 0));
+    const __m128i d1 = load(d, 1);
+    const __m128i gy = _mm_add_epi16(_mm_add_epi16(load(d, 0), load(d, 2)), _mm_add_epi16(d1, d1));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(du + x), _mm_packus_epi16(QuarterPlus128(gx), zero));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(dv + x), _mm_packus_epi16(QuarterPlus128(gy), zero));
+  }
+  for (; x < w; ++x) {
+    du[x] = QuarterPlus128(s[x + 2] - s[x]);
+    dv[x] = QuarterPlus128(d[x] + 2 * d[x + 1] + d[x + 2]);
+  }
+}
+
+}  // namespace
+
 void ComputeSobel8(const cv::Mat& grey, cv::Mat* du, cv::Mat* dv) {
-  cv::Mat gx, gy;
-  // Both 3x3 Sobel derivatives (CV_16S) in one pass.
-  cv::spatialGradient(grey, gx, gy, 3, cv::BORDER_REPLICATE);
-  // 3x3 Sobel spans +-1020; a quarter of it plus 128, saturated, keeps the sign
-  // and the usual range of texture gradients in 8 bits.
-  gx.convertTo(*du, CV_8U, 0.25, 128.0);
-  gy.convertTo(*dv, CV_8U, 0.25, 128.0);
+  ASV_CHECK(grey.type() == CV_8UC1 && !grey.empty(), "ComputeSobel8: needs a non-empty CV_8UC1 image");
+  du->create(grey.size(), CV_8UC1);
+  dv->create(grey.size(), CV_8UC1);
+  const int h = grey.rows, w = grey.cols;
+  std::vector<std::int16_t> s(static_cast<std::size_t>(w + 2)), d(s.size());
+  for (int y = 0; y < h; ++y) {
+    Sobel8Row(grey.ptr<std::uint8_t>(std::max(y - 1, 0)), grey.ptr<std::uint8_t>(y),
+              grey.ptr<std::uint8_t>(std::min(y + 1, h - 1)), w, s.data(), d.data(), du->ptr<std::uint8_t>(y),
+              dv->ptr<std::uint8_t>(y));
+  }
 }
 
 Descriptor DescriptorAt(const cv::Mat& du, const cv::Mat& dv, int u, int v) {
