@@ -212,6 +212,34 @@ TEST(UnknownSpace, UnknownBesideThePathStopsTheHullAndIsLookedAt) {
   }
 }
 
+// The flight around a block: up from (1, 0.8), then east to (6, 3.2) past
+// the block x in [2, 8], y in [0, 2.2] (the room observed free), started and
+// planned. Its first path's corner is the knot with the largest turn of
+// heading: `turn` (signed, radians) and the heading into it.
+struct AroundTheBlock {
+  AroundTheBlock() : f(true, {1, 0.8, 1}, {6, 3.2, 1}) {
+    Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+    Fill(&f.grid, {2.05, 0.05, 0.05}, {7.95, 2.15, 2.95}, mapping::CellState::kObstacle);
+    f.Start();
+    f.Run(SecondsToNs(0.2));
+    if (f.ps->stats().planned_paths.empty()) return;
+    path = f.ps->stats().planned_paths.front();
+    for (size_t i = 1; i + 1 < path.size(); ++i) {
+      const Eigen::Vector3d a = path[i].p - path[i - 1].p, b = path[i + 1].p - path[i].p;
+      const double h1 = std::atan2(a.y(), a.x()), d = WrapAngle(std::atan2(b.y(), b.x()) - h1);
+      if (std::abs(d) > std::abs(turn)) {
+        turn = d;
+        knot = i;
+        heading_in = h1;
+      }
+    }
+  }
+  Flight f;
+  Path path;
+  size_t knot = 0;  // 0: no path
+  double turn = 0.0, heading_in = 0.0;
+};
+
 // A flight around a block (the room observed free): up from (1, 0.8), then
 // east to (6, 3.2), turning on the spot at the plan's corner knot. When the
 // vehicle stops at that knot, a cube that the body's trailing corner would
@@ -221,28 +249,12 @@ TEST(UnknownSpace, UnknownBesideThePathStopsTheHullAndIsLookedAt) {
 // began, the turn goes on without a let-go and the flight arrives.
 TEST(UnknownSpace, ATurnAtAKnotIsHeldWhileItsSweepMeetsUnknownSpace) {
   for (const bool mapped : {false, true}) {
-    Flight f(true, {1, 0.8, 1}, {6, 3.2, 1});
-    Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
-    Fill(&f.grid, {2.05, 0.05, 0.05}, {7.95, 2.15, 2.95}, mapping::CellState::kObstacle);
-    f.Start();
-    f.Run(SecondsToNs(0.2));
-    ASSERT_FALSE(f.ps->stats().planned_paths.empty());
-    const Path path = f.ps->stats().planned_paths.front();
-    // The knot with the largest turn of heading.
-    int knot = -1;
-    double turn = 0.0, heading_in = 0.0;
-    for (size_t i = 1; i + 1 < path.size(); ++i) {
-      const Eigen::Vector3d a = path[i].p - path[i - 1].p, b = path[i + 1].p - path[i].p;
-      const double h1 = std::atan2(a.y(), a.x()), d = WrapAngle(std::atan2(b.y(), b.x()) - h1);
-      if (std::abs(d) > std::abs(turn)) {
-        turn = d;
-        knot = static_cast<int>(i);
-        heading_in = h1;
-      }
-    }
-    ASSERT_GE(knot, 1);
+    AroundTheBlock flight;
+    Flight& f = flight.f;
+    ASSERT_GE(flight.knot, 1u);
+    const double turn = flight.turn, heading_in = flight.heading_in;
     ASSERT_GT(std::abs(turn), DegToRad(30.0)) << "the plan turns the corner at one knot";
-    const Eigen::Vector3d k = path[static_cast<size_t>(knot)].p;
+    const Eigen::Vector3d k = flight.path[flight.knot].p;
     // The trailing corner (at -135 degrees from the heading, turning left;
     // mirrored turning right) sweeps from there on by the turn: halfway along
     // its arc, 0.345 m out, lies a point outside the box before and after the
@@ -579,25 +591,12 @@ TEST(UnknownSpace, ALevelLetGoStaysLetGo) {
 // second is met held still as well: it is looked at (and the plan from
 // there passes beside it) instead of being flown into.
 TEST(UnknownSpace, ALetGoEndsAtTheNextKnotPastTheSpaceThatHeldIt) {
-  Flight f(true, {1, 0.8, 1}, {6, 3.2, 1});
-  Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
-  Fill(&f.grid, {2.05, 0.05, 0.05}, {7.95, 2.15, 2.95}, mapping::CellState::kObstacle);
-  f.Start();
-  f.Run(SecondsToNs(0.2));
-  ASSERT_FALSE(f.ps->stats().planned_paths.empty());
-  const Path path = f.ps->stats().planned_paths.front();
-  // The corner: the knot with the largest turn of heading.
-  size_t knot = 0;
-  double turn = 0.0;
-  for (size_t i = 1; i + 1 < path.size(); ++i) {
-    const Eigen::Vector3d a = path[i].p - path[i - 1].p, b = path[i + 1].p - path[i].p;
-    const double d = std::abs(WrapAngle(std::atan2(b.y(), b.x()) - std::atan2(a.y(), a.x())));
-    if (d > turn) {
-      turn = d;
-      knot = i;
-    }
-  }
-  ASSERT_GT(turn, DegToRad(30.0)) << "the plan turns the corner at one knot";
+  AroundTheBlock flight;
+  Flight& f = flight.f;
+  const Path& path = flight.path;
+  const size_t knot = flight.knot;
+  ASSERT_GE(knot, 1u);
+  ASSERT_GT(std::abs(flight.turn), DegToRad(30.0)) << "the plan turns the corner at one knot";
   const Eigen::Vector3d first = path[knot - 1].p + 0.6 * (path[knot].p - path[knot - 1].p);
   // 1.5 m along the path past the corner.
   Eigen::Vector3d second = path.back().p;
