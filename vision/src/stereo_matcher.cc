@@ -86,6 +86,31 @@ bool Distinct(std::uint32_t best, std::uint32_t second, double ratio) {
          static_cast<double>(second) >= ratio * static_cast<double>(best);
 }
 
+// The neighbour check of the dense mode (StereoMatchOptions::neighbour_check_px,
+// neighbour_diagonals, neighbour_full_range): true when the left patch at each
+// offset finds its least SAD in R within 1 px of the column implied by the
+// feature's disparity (left (u, v) matched at right column ur). False also when
+// a neighbour lies outside the descriptor's support.
+bool NeighboursAgree(const ImageFeatures& L, const ImageFeatures& R, int u, int v, int ur, int d_lo,
+                     int d_hi, const StereoMatchOptions& o, std::vector<std::uint32_t>* costs) {
+  const int n = o.neighbour_check_px;
+  const int offsets[8][2] = {{-n, 0}, {n, 0}, {0, -n}, {0, n}, {-n, -n}, {n, -n}, {-n, n}, {n, n}};
+  const int count = o.neighbour_diagonals ? 8 : 4;
+  for (int k = 0; k < count; ++k) {
+    const int un = u + offsets[k][0], vn = v + offsets[k][1];
+    const int ur_n = ur + offsets[k][0];
+    if (un < kDescriptorRadiusPx || un >= L.width - kDescriptorRadiusPx || vn < kDescriptorRadiusPx ||
+        vn >= L.height - kDescriptorRadiusPx) {
+      return false;
+    }
+    const Descriptor dn = DescriptorAt(L.du, L.dv, un, vn);
+    const RowSearch nb = o.neighbour_full_range ? DenseRow(dn, R, vn, un - d_hi, un - d_lo, costs)
+                                                : DenseRow(dn, R, vn, ur_n - 3, ur_n + 3, costs);
+    if (nb.best_u < 0 || std::abs(nb.best_u - ur_n) > 1) return false;
+  }
+  return true;
+}
+
 // The dense mode of MatchStereo (see StereoMatchOptions::Search).
 std::vector<StereoMatch> MatchStereoDense(const StereoFeatures& features,
                                           const StereoMatchOptions& o) {
@@ -106,26 +131,8 @@ std::vector<StereoMatch> MatchStereoDense(const StereoFeatures& features,
           DenseRow(back_ref, L, f.v, fwd.best_u + d_lo, fwd.best_u + d_hi, &costs);
       if (back.best_u < 0 || std::abs(back.best_u - f.u) > o.left_right_tolerance_px) continue;
     }
-    if (o.neighbour_check_px > 0) {
-      bool consistent = true;
-      const int n = o.neighbour_check_px;
-      const int offsets[4][2] = {{-n, 0}, {n, 0}, {0, -n}, {0, n}};
-      for (const auto& off : offsets) {
-        const int un = f.u + off[0], vn = f.v + off[1];
-        const int ur_n = fwd.best_u + off[0];
-        if (un < kDescriptorRadiusPx || un >= L.width - kDescriptorRadiusPx ||
-            vn < kDescriptorRadiusPx || vn >= L.height - kDescriptorRadiusPx) {
-          consistent = false;
-          break;
-        }
-        const Descriptor dn = DescriptorAt(L.du, L.dv, un, vn);
-        const RowSearch nb = DenseRow(dn, R, vn, ur_n - 3, ur_n + 3, &costs);
-        if (nb.best_u < 0 || std::abs(nb.best_u - ur_n) > 1) {
-          consistent = false;
-          break;
-        }
-      }
-      if (!consistent) continue;
+    if (o.neighbour_check_px > 0 && !NeighboursAgree(L, R, f.u, f.v, fwd.best_u, d_lo, d_hi, o, &costs)) {
+      continue;
     }
     const double ur = fwd.best_u + (o.subpixel ? fwd.subpixel : 0.0);
     const double d = f.u - ur;

@@ -46,6 +46,21 @@ struct StereoMatchOptions {
   // than kDescriptorRadiusPx + this to the border are then not matched.
   // 0 disables the check.
   int neighbour_check_px = 8;
+  // Dense mode, with the neighbour check: also the four diagonal neighbours
+  // (+-n, +-n). A feature near the corner of a foreground object (a car's
+  // bumper against the road) has a straight neighbour on each surface only
+  // when the boundary runs along a row or column; the diagonal ones see the
+  // other surface across a slanted or cornered boundary too.
+  bool neighbour_diagonals = false;
+  // Dense mode, with the neighbour check: each neighbour searches the whole
+  // disparity range (as the feature did) instead of +-3 px around the
+  // feature's disparity, and must find its least SAD within 1 px of it. In the
+  // +-3 px window a neighbour on another surface (true disparity outside the
+  // window) still has a least SAD somewhere in it, and that may fall within
+  // 1 px of the centre by chance; over the whole range it finds its own
+  // surface's disparity and fails. About 4 (8 with diagonals) more full row
+  // searches per feature that passed the other tests.
+  bool neighbour_full_range = false;
   // Sub-pixel disparity by a parabola through the SAD at d-1, d, d+1.
   bool subpixel = true;
 
