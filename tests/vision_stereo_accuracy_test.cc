@@ -34,6 +34,14 @@ const Pair kPairs[] = {
      "middlebury/venus/groundtruth.png", "middlebury/venus/nonocc.png", 8, 21.8},
     {"teddy", "middlebury/teddy/im2.png", "middlebury/teddy/im6.png",
      "middlebury/teddy/groundtruth.png", "middlebury/teddy/nonocc.png", 4, 65.0},
+    // The same scenes over all pixels with truth, occluded ones included
+    // (all.png): a match in an occluded region has no true partner.
+    {"tsukuba_all", "middlebury/tsukuba/im3.png", "middlebury/tsukuba/im4.png",
+     "middlebury/tsukuba/groundtruth.png", "middlebury/tsukuba/all.png", 16, 17.6},
+    {"venus_all", "middlebury/venus/im2.ppm", "middlebury/venus/im6.ppm",
+     "middlebury/venus/groundtruth.png", "middlebury/venus/all.png", 8, 21.8},
+    {"teddy_all", "middlebury/teddy/im2.png", "middlebury/teddy/im6.png",
+     "middlebury/teddy/groundtruth.png", "middlebury/teddy/all.png", 4, 65.0},
     {"kitti000000", "kitti_stereo_2012/colored_0/000000_10.png",
      "kitti_stereo_2012/colored_1/000000_10.png", "kitti_stereo_2012/disp_occ/000000_10.png", "",
      256, 256.0},
@@ -69,8 +77,9 @@ SparseResult RunSparse(const Pair& p) {
 
 class SparseStereoAccuracy : public ::testing::TestWithParam<Pair> {};
 
-// The target: at least 300 matches, at most 3 % off by more than 1 px on
-// non-occluded pixels with truth.
+// The target: at least 300 matches, at most 3 % off by more than 1 px on the
+// pixels with truth in the mask (non-occluded, or all for the *_all pairs;
+// KITTI's disp_occ includes occluded pixels).
 TEST_P(SparseStereoAccuracy, AtLeast300MatchesAndAtMost3PercentOffByMoreThan1Px) {
   const SparseResult r = RunSparse(GetParam());
   EXPECT_GE(r.matches, 300u);

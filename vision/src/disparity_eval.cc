@@ -117,6 +117,12 @@ StereoMatchOptions SparseEvalMatchOptions() {
   o.left_right_check = true;
   o.left_right_tolerance_px = 1;
   o.neighbour_check_px = 8;
+  // Every reported match is scored, occluded pixels included: reject features
+  // whose 27 x 27 px neighbourhood does not agree on one disparity in any of
+  // eight directions, each neighbour searched over the whole range (features
+  // at depth discontinuities, where the patch straddles two surfaces).
+  o.neighbour_diagonals = true;
+  o.neighbour_full_range = true;
   o.subpixel = true;
   return o;
 }
