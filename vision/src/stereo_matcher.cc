@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/core.hpp>
+
 #include "stereo_matcher_internal.h"
 
 namespace asv::vision {
@@ -21,6 +23,9 @@ Status StereoMatchOptions::Validate() const {
   }
   if (max_distance <= 0 || !(min_ratio >= 1.0)) {
     return Status::InvalidInput("StereoMatchOptions: max_distance > 0 and min_ratio >= 1 required");
+  }
+  if (row_shift_check_px < 0) {
+    return Status::InvalidInput("StereoMatchOptions.row_shift_check_px must be >= 0");
   }
   return Status::Ok();
 }
@@ -111,6 +116,34 @@ bool NeighboursAgree(const ImageFeatures& L, const ImageFeatures& R, int u, int 
   return true;
 }
 
+// Sobel images of `r` half a row down: row v holds the mean of rows v and v + 1
+// (the last row is kept), as the descriptors' source for rows v + 0.5.
+ImageFeatures HalfRowShifted(const ImageFeatures& r) {
+  ImageFeatures h;
+  h.width = r.width;
+  h.height = r.height;
+  const auto shift = [](const cv::Mat& in, cv::Mat* out) {
+    cv::Mat next = in.clone();
+    in.rowRange(1, in.rows).copyTo(next.rowRange(0, in.rows - 1));
+    cv::addWeighted(in, 0.5, next, 0.5, 0.0, *out);
+  };
+  shift(r.du, &h.du);
+  shift(r.dv, &h.dv);
+  return h;
+}
+
+// The row-shift check (StereoMatchOptions::row_shift_check_px): the left
+// descriptor searched over [u_lo, u_hi] on rows v - 0.5 and v + 0.5 of R
+// (half: HalfRowShifted(R)) finds its least SAD within tol px of column ur.
+bool StableAcrossRows(const Descriptor& ref, const ImageFeatures& half, int v, int u_lo, int u_hi,
+                      int ur, int tol, std::vector<std::uint32_t>* costs) {
+  for (const int row : {v - 1, v}) {  // rows v - 0.5 and v + 0.5
+    const RowSearch s = DenseRow(ref, half, row, u_lo, u_hi, costs);
+    if (s.best_u < 0 || std::abs(s.best_u - ur) > tol) return false;
+  }
+  return true;
+}
+
 // The dense mode of MatchStereo (see StereoMatchOptions::Search).
 std::vector<StereoMatch> MatchStereoDense(const StereoFeatures& features,
                                           const StereoMatchOptions& o) {
@@ -120,6 +153,7 @@ std::vector<StereoMatch> MatchStereoDense(const StereoFeatures& features,
   std::vector<std::uint32_t> costs;
   const int d_lo = static_cast<int>(std::ceil(o.min_disparity_px));
   const int d_hi = static_cast<int>(std::floor(o.max_disparity_px));
+  const ImageFeatures half = o.row_shift_check_px > 0 ? HalfRowShifted(R) : ImageFeatures{};
   for (int i = 0; i < static_cast<int>(L.features.size()); ++i) {
     const Feature& f = L.features[i];
     const RowSearch fwd = DenseRow(L.descriptors[i], R, f.v, f.u - d_hi, f.u - d_lo, &costs);
@@ -132,6 +166,11 @@ std::vector<StereoMatch> MatchStereoDense(const StereoFeatures& features,
       if (back.best_u < 0 || std::abs(back.best_u - f.u) > o.left_right_tolerance_px) continue;
     }
     if (o.neighbour_check_px > 0 && !NeighboursAgree(L, R, f.u, f.v, fwd.best_u, d_lo, d_hi, o, &costs)) {
+      continue;
+    }
+    if (o.row_shift_check_px > 0 &&
+        !StableAcrossRows(L.descriptors[i], half, f.v, f.u - d_hi, f.u - d_lo, fwd.best_u,
+                          o.row_shift_check_px, &costs)) {
       continue;
     }
     const double ur = fwd.best_u + (o.subpixel ? fwd.subpixel : 0.0);

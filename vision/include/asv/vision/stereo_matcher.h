@@ -61,6 +61,16 @@ struct StereoMatchOptions {
   // surface's disparity and fails. About 4 (8 with diagonals) more full row
   // searches per feature that passed the other tests.
   bool neighbour_full_range = false;
+  // Dense mode: the feature's patch is searched again (whole range) on the
+  // right image's rows v - 0.5 and v + 0.5 (Sobel rows averaged in pairs), and
+  // both least SADs must lie within this many pixels of the column found on
+  // row v; 0 disables. A patch whose texture is an edge at a small angle to
+  // the rows (a lane marking or a shadow's edge on the road, a car's roof
+  // line) matches anywhere along the edge about equally well: its column then
+  // moves by cot(angle) pixels per row of vertical offset, and a rectification
+  // error or a surface slanted across the rows moves it off the truth. At
+  // 1 px, edges within about 27 deg of the rows are rejected.
+  int row_shift_check_px = 0;
   // Sub-pixel disparity by a parabola through the SAD at d-1, d, d+1.
   bool subpixel = true;
 
