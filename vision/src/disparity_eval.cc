@@ -123,6 +123,9 @@ StereoMatchOptions SparseEvalMatchOptions() {
   // at depth discontinuities, where the patch straddles two surfaces).
   o.neighbour_diagonals = true;
   o.neighbour_full_range = true;
+  // ... and features whose match slides along an edge nearly parallel to the
+  // rows (road markings, shadow edges) when the rows are offset by half a pixel.
+  o.row_shift_check_px = 1;
   o.subpixel = true;
   return o;
 }

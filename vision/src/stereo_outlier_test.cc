@@ -1,12 +1,12 @@
 // Sparse stereo outliers on synthetic pairs with known disparity everywhere:
 // a textured foreground box in front of a textured background (a depth
-// discontinuity with occlusion beside it), and a texture that repeats along
-// the rows. The sparse evaluation's settings (SparseEvalMatchOptions) must
-// report no match off by more than 1 px, occluded pixels included: exact
-// shifts give sub-pixel errors below 0.3 px (stereo_matcher_test.cc), while a
-// match on the wrong surface is off by the surfaces' disparity difference
-// (16 px here) and a match on the wrong period by the period (10 px), so the
-// 1 px bound separates the two without depending on the sub-pixel fit.
+// discontinuity with occlusion beside it), a texture that repeats along the
+// rows, and bars nearly parallel to the rows with a small rectification
+// error. The sparse evaluation's settings (SparseEvalMatchOptions) must report
+// no match off by more than 1 px, occluded pixels included: exact shifts give
+// sub-pixel errors below 0.3 px (stereo_matcher_test.cc), while a match on the
+// wrong surface is off by the surfaces' disparity difference (16 px here) and
+// a match on the wrong period by the period (10 px).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +14,9 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "asv/core/random.h"
 
 #include "asv/vision/disparity_eval.h"
 #include "asv/vision/features.h"
@@ -112,6 +115,46 @@ TEST(StereoOutliers, NoMatchOnePeriodOffOnARepeatedTexture) {
   EXPECT_EQ(e.bad, 0) << "of " << e.matches;
   // The non-repeating quarter keeps most patches distinct: about 1800 match.
   EXPECT_GT(e.matches, 300);
+}
+
+// Short bright and dark bars 15 deg off the rows (road markings, shadow edges)
+// on a smooth background, and a right image 0.3 px off the rows (a
+// rectification error): along a bar's side the best column on the row lies
+// up to 0.3 / tan(15 deg) = 1.1 px off the true shift, while the bars' ends
+// and crossings still pin it down. The row-shift check keeps a match only
+// when its column moves at most 1 px per half row, so at most 0.6 px for the
+// 0.3 px offset; with the sub-pixel fit's 0.3 px that stays within 1 px.
+cv::Mat SlantedBars(std::uint64_t seed) {
+  RandomStream rng(seed);
+  cv::Mat img(kH, kW, CV_8UC1, cv::Scalar(128));
+  const double c = std::cos(15.0 * M_PI / 180.0), s = std::sin(15.0 * M_PI / 180.0);
+  for (int k = 0; k < 220; ++k) {
+    const double x = rng.UniformInt(0, kW), y = rng.UniformInt(0, kH), len = rng.UniformInt(15, 40);
+    const int grey = rng.UniformInt(0, 1) ? rng.UniformInt(190, 250) : rng.UniformInt(10, 70);
+    cv::line(img, cv::Point2d(x, y), cv::Point2d(x + len * c, y - len * s), cv::Scalar(grey), 3, cv::LINE_AA);
+  }
+  cv::Mat out;
+  cv::GaussianBlur(img, out, cv::Size(0, 0), 0.8);
+  return out;
+}
+
+Errors SlantedBarsErrors(const StereoMatchOptions& o) {
+  const cv::Mat left = SlantedBars(41);
+  const cv::Mat right = testing::Shift(left, 12.0, 0.3);
+  return Count(left, right, o, [](int, int) { return 12.0; });
+}
+
+TEST(StereoOutliers, NoMatchOffByMoreThan1PxAlongEdgesNearlyParallelToTheRows) {
+  const Errors e = SlantedBarsErrors(EvalOptions());
+  EXPECT_EQ(e.bad, 0) << "of " << e.matches;
+  EXPECT_GT(e.matches, 100);  // about 330: the bars' ends and crossings
+}
+
+TEST(StereoOutliers, EdgesNearlyParallelToTheRowsFoolTheMatcherWithoutTheRowShiftCheck) {
+  StereoMatchOptions o = EvalOptions();
+  o.row_shift_check_px = 0;
+  const Errors e = SlantedBarsErrors(o);
+  EXPECT_GT(e.bad, 0) << "of " << e.matches;  // 4 of about 390
 }
 
 }  // namespace
