@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/core.hpp>
+
 #include "stereo_matcher_internal.h"
 
 namespace asv::vision {
@@ -21,6 +23,9 @@ Status StereoMatchOptions::Validate() const {
   }
   if (max_distance <= 0 || !(min_ratio >= 1.0)) {
     return Status::InvalidInput("StereoMatchOptions: max_distance > 0 and min_ratio >= 1 required");
+  }
+  if (row_shift_check_px < 0) {
+    return Status::InvalidInput("StereoMatchOptions.row_shift_check_px must be >= 0");
   }
   return Status::Ok();
 }
@@ -86,6 +91,59 @@ bool Distinct(std::uint32_t best, std::uint32_t second, double ratio) {
          static_cast<double>(second) >= ratio * static_cast<double>(best);
 }
 
+// The neighbour check of the dense mode (StereoMatchOptions::neighbour_check_px,
+// neighbour_diagonals, neighbour_full_range): true when the left patch at each
+// offset finds its least SAD in R within 1 px of the column implied by the
+// feature's disparity (left (u, v) matched at right column ur). False also when
+// a neighbour lies outside the descriptor's support.
+bool NeighboursAgree(const ImageFeatures& L, const ImageFeatures& R, int u, int v, int ur, int d_lo,
+                     int d_hi, const StereoMatchOptions& o, std::vector<std::uint32_t>* costs) {
+  const int n = o.neighbour_check_px;
+  const int offsets[8][2] = {{-n, 0}, {n, 0}, {0, -n}, {0, n}, {-n, -n}, {n, -n}, {-n, n}, {n, n}};
+  const int count = o.neighbour_diagonals ? 8 : 4;
+  for (int k = 0; k < count; ++k) {
+    const int un = u + offsets[k][0], vn = v + offsets[k][1];
+    const int ur_n = ur + offsets[k][0];
+    if (un < kDescriptorRadiusPx || un >= L.width - kDescriptorRadiusPx || vn < kDescriptorRadiusPx ||
+        vn >= L.height - kDescriptorRadiusPx) {
+      return false;
+    }
+    const Descriptor dn = DescriptorAt(L.du, L.dv, un, vn);
+    const RowSearch nb = o.neighbour_full_range ? DenseRow(dn, R, vn, un - d_hi, un - d_lo, costs)
+                                                : DenseRow(dn, R, vn, ur_n - 3, ur_n + 3, costs);
+    if (nb.best_u < 0 || std::abs(nb.best_u - ur_n) > 1) return false;
+  }
+  return true;
+}
+
+// Sobel images of `r` half a row down: row v holds the mean of rows v and v + 1
+// (the last row is kept), as the descriptors' source for rows v + 0.5.
+ImageFeatures HalfRowShifted(const ImageFeatures& r) {
+  ImageFeatures h;
+  h.width = r.width;
+  h.height = r.height;
+  const auto shift = [](const cv::Mat& in, cv::Mat* out) {
+    cv::Mat next = in.clone();
+    in.rowRange(1, in.rows).copyTo(next.rowRange(0, in.rows - 1));
+    cv::addWeighted(in, 0.5, next, 0.5, 0.0, *out);
+  };
+  shift(r.du, &h.du);
+  shift(r.dv, &h.dv);
+  return h;
+}
+
+// The row-shift check (StereoMatchOptions::row_shift_check_px): the left
+// descriptor searched over [u_lo, u_hi] on rows v - 0.5 and v + 0.5 of R
+// (half: HalfRowShifted(R)) finds its least SAD within tol px of column ur.
+bool StableAcrossRows(const Descriptor& ref, const ImageFeatures& half, int v, int u_lo, int u_hi,
+                      int ur, int tol, std::vector<std::uint32_t>* costs) {
+  for (const int row : {v - 1, v}) {  // rows v - 0.5 and v + 0.5
+    const RowSearch s = DenseRow(ref, half, row, u_lo, u_hi, costs);
+    if (s.best_u < 0 || std::abs(s.best_u - ur) > tol) return false;
+  }
+  return true;
+}
+
 // The dense mode of MatchStereo (see StereoMatchOptions::Search).
 std::vector<StereoMatch> MatchStereoDense(const StereoFeatures& features,
                                           const StereoMatchOptions& o) {
@@ -95,6 +153,7 @@ std::vector<StereoMatch> MatchStereoDense(const StereoFeatures& features,
   std::vector<std::uint32_t> costs;
   const int d_lo = static_cast<int>(std::ceil(o.min_disparity_px));
   const int d_hi = static_cast<int>(std::floor(o.max_disparity_px));
+  const ImageFeatures half = o.row_shift_check_px > 0 ? HalfRowShifted(R) : ImageFeatures{};
   for (int i = 0; i < static_cast<int>(L.features.size()); ++i) {
     const Feature& f = L.features[i];
     const RowSearch fwd = DenseRow(L.descriptors[i], R, f.v, f.u - d_hi, f.u - d_lo, &costs);
@@ -106,26 +165,13 @@ std::vector<StereoMatch> MatchStereoDense(const StereoFeatures& features,
           DenseRow(back_ref, L, f.v, fwd.best_u + d_lo, fwd.best_u + d_hi, &costs);
       if (back.best_u < 0 || std::abs(back.best_u - f.u) > o.left_right_tolerance_px) continue;
     }
-    if (o.neighbour_check_px > 0) {
-      bool consistent = true;
-      const int n = o.neighbour_check_px;
-      const int offsets[4][2] = {{-n, 0}, {n, 0}, {0, -n}, {0, n}};
-      for (const auto& off : offsets) {
-        const int un = f.u + off[0], vn = f.v + off[1];
-        const int ur_n = fwd.best_u + off[0];
-        if (un < kDescriptorRadiusPx || un >= L.width - kDescriptorRadiusPx ||
-            vn < kDescriptorRadiusPx || vn >= L.height - kDescriptorRadiusPx) {
-          consistent = false;
-          break;
-        }
-        const Descriptor dn = DescriptorAt(L.du, L.dv, un, vn);
-        const RowSearch nb = DenseRow(dn, R, vn, ur_n - 3, ur_n + 3, &costs);
-        if (nb.best_u < 0 || std::abs(nb.best_u - ur_n) > 1) {
-          consistent = false;
-          break;
-        }
-      }
-      if (!consistent) continue;
+    if (o.neighbour_check_px > 0 && !NeighboursAgree(L, R, f.u, f.v, fwd.best_u, d_lo, d_hi, o, &costs)) {
+      continue;
+    }
+    if (o.row_shift_check_px > 0 &&
+        !StableAcrossRows(L.descriptors[i], half, f.v, f.u - d_hi, f.u - d_lo, fwd.best_u,
+                          o.row_shift_check_px, &costs)) {
+      continue;
     }
     const double ur = fwd.best_u + (o.subpixel ? fwd.subpixel : 0.0);
     const double d = f.u - ur;
