@@ -6,9 +6,10 @@
 #include <array>
 #include <cmath>
 
-#include <opencv2/features2d.hpp>
+#include <opencv2/core/types.hpp>
 
 #include "asv/vision/descriptor.h"
+#include "fast_corners.h"
 
 namespace asv::vision {
 namespace {
@@ -93,7 +94,7 @@ void FastInRect(const cv::Mat& grey, const cv::Rect& rect, int threshold,
       cv::Rect(rect.x - kMargin, rect.y - kMargin, rect.width + 2 * kMargin, rect.height + 2 * kMargin) &
       cv::Rect(0, 0, grey.cols, grey.rows);
   std::vector<cv::KeyPoint> local;
-  cv::FAST(grey(padded), local, threshold, /*nonmaxSuppression=*/true, cv::FastFeatureDetector::TYPE_9_16);
+  DetectFast9(grey(padded), threshold, &local);
   for (cv::KeyPoint& k : local) {
     k.pt.x += static_cast<float>(padded.x);
     k.pt.y += static_cast<float>(padded.y);
@@ -129,8 +130,7 @@ std::vector<std::vector<int>> BucketCorners(const cv::Mat& grey, const FeatureOp
       if (cell >= 0 && (only == nullptr || (*only)[cell])) buckets[cell].push_back(static_cast<int>(i));
     }
   };
-  cv::FAST(grey, *corners, options.fast_threshold, /*nonmaxSuppression=*/true,
-           cv::FastFeatureDetector::TYPE_9_16);
+  DetectFast9(grey, options.fast_threshold, corners);
   assign(0, nullptr);
   if (options.fallback_fast_threshold <= 0) return buckets;
 
