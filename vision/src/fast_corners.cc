@@ -50,15 +50,18 @@ __attribute__((target("avx2"))) inline __m256i load(const std::uint8_t* q) {
   return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q));
 }
 
-// Largest over the 16 cyclic arcs of 9 of the arc's minimum of d.
+// Largest over the 16 cyclic arcs of 9 of the arc's minimum of d. As in
+// cornerScore: for each even k the minimum a of d[k + 1 .. k + 8] serves the two
+// arcs that add d[k] or d[k + 9]; a comes from pairwise minima at odd starts.
 __attribute__((target("avx2"))) inline __m256i MaxArcMin(const __m256i* d) {
-  __m256i m2[16], m4[16];
-  for (int k = 0; k < 16; ++k) m2[k] = _mm256_min_epu8(d[k], d[(k + 1) & 15]);
-  for (int k = 0; k < 16; ++k) m4[k] = _mm256_min_epu8(m2[k], m2[(k + 2) & 15]);
+  __m256i m2[8], m4[8];
+  for (int j = 0; j < 8; ++j) m2[j] = _mm256_min_epu8(d[2 * j + 1], d[(2 * j + 2) & 15]);  // d[2j+1 .. 2j+2]
+  for (int j = 0; j < 8; ++j) m4[j] = _mm256_min_epu8(m2[j], m2[(j + 1) & 7]);            // d[2j+1 .. 2j+4]
   __m256i best = _mm256_setzero_si256();
-  for (int k = 0; k < 16; ++k) {
-    const __m256i m8 = _mm256_min_epu8(m4[k], m4[(k + 4) & 15]);
-    best = _mm256_max_epu8(best, _mm256_min_epu8(m8, d[(k + 8) & 15]));
+  for (int j = 0; j < 8; ++j) {
+    const __m256i a = _mm256_min_epu8(m4[j], m4[(j + 2) & 7]);  // d[2j+1 .. 2j+8]
+    best = _mm256_max_epu8(best, _mm256_min_epu8(a, d[2 * j]));
+    best = _mm256_max_epu8(best, _mm256_min_epu8(a, d[(2 * j + 9) & 15]));
   }
   return best;
 }
