@@ -2,6 +2,7 @@
 #include "asv/vision/descriptor.h"
 
 #include <emmintrin.h>
+#include <immintrin.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -101,6 +102,54 @@ void Sobel8Row(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t*
   }
 }
 
+__attribute__((target("avx2"))) inline __m256i Widen(const std::uint8_t* p) {
+  return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+__attribute__((target("avx2"))) inline __m256i Load16(const std::int16_t* p) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+}
+// QuarterPlus128 of 16 responses, saturated to 8 bits.
+__attribute__((target("avx2"))) inline __m128i Quarter(__m256i v) {
+  const __m256i x4 = _mm256_add_epi16(v, _mm256_set1_epi16(512));
+  const __m256i odd = _mm256_and_si256(_mm256_srai_epi16(x4, 2), _mm256_set1_epi16(1));
+  const __m256i q = _mm256_srai_epi16(_mm256_add_epi16(_mm256_add_epi16(x4, _mm256_set1_epi16(1)), odd), 2);
+  return _mm256_castsi256_si128(_mm256_permute4x64_epi64(_mm256_packus_epi16(q, q), 0x08));
+}
+
+// Sobel8Row with 16 columns per AVX2 step (the same integer arithmetic; the
+// columns left over as in Sobel8Row).
+__attribute__((target("avx2"))) void Sobel8RowAvx2(const std::uint8_t* a, const std::uint8_t* b,
+                                                   const std::uint8_t* c, int w, std::int16_t* s,
+                                                   std::int16_t* d, std::uint8_t* du, std::uint8_t* dv) {
+  int x = 0;
+  for (; x + 16 <= w; x += 16) {
+    const __m256i ra = Widen(a + x), rb = Widen(b + x), rc = Widen(c + x);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(s + x + 1),
+                        _mm256_add_epi16(_mm256_add_epi16(ra, rc), _mm256_add_epi16(rb, rb)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(d + x + 1), _mm256_sub_epi16(rc, ra));
+  }
+  for (; x < w; ++x) {
+    s[x + 1] = static_cast<std::int16_t>(a[x] + 2 * b[x] + c[x]);
+    d[x + 1] = static_cast<std::int16_t>(c[x] - a[x]);
+  }
+  s[0] = s[1];
+  d[0] = d[1];
+  s[w + 1] = s[w];
+  d[w + 1] = d[w];
+  x = 0;
+  for (; x + 16 <= w; x += 16) {
+    const __m256i gx = _mm256_sub_epi16(Load16(s + x + 2), Load16(s + x));
+    const __m256i d1 = Load16(d + x + 1);
+    const __m256i gy = _mm256_add_epi16(_mm256_add_epi16(Load16(d + x), Load16(d + x + 2)), _mm256_add_epi16(d1, d1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(du + x), Quarter(gx));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(dv + x), Quarter(gy));
+  }
+  for (; x < w; ++x) {
+    du[x] = QuarterPlus128(s[x + 2] - s[x]);
+    dv[x] = QuarterPlus128(d[x] + 2 * d[x + 1] + d[x + 2]);
+  }
+}
+
 }  // namespace
 
 void ComputeSobel8(const cv::Mat& grey, cv::Mat* du, cv::Mat* dv) {
@@ -109,8 +158,10 @@ void ComputeSobel8(const cv::Mat& grey, cv::Mat* du, cv::Mat* dv) {
   dv->create(grey.size(), CV_8UC1);
   const int h = grey.rows, w = grey.cols;
   std::vector<std::int16_t> s(static_cast<std::size_t>(w + 2)), d(s.size());
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  const auto row = avx2 ? Sobel8RowAvx2 : Sobel8Row;
   for (int y = 0; y < h; ++y) {
-    Sobel8Row(grey.ptr<std::uint8_t>(std::max(y - 1, 0)), grey.ptr<std::uint8_t>(y),
+    row(grey.ptr<std::uint8_t>(std::max(y - 1, 0)), grey.ptr<std::uint8_t>(y),
               grey.ptr<std::uint8_t>(std::min(y + 1, h - 1)), w, s.data(), d.data(), du->ptr<std::uint8_t>(y),
               dv->ptr<std::uint8_t>(y));
   }
