@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+
+#include <emmintrin.h>
 
 #include <opencv2/core/types.hpp>
 
@@ -18,11 +21,6 @@ namespace {
 // them fit in 32 bits, so every order of summation gives the same values).
 struct Tensor {
   int xx = 0, yy = 0, xy = 0;
-  void Add(int gx, int gy, int sign) {
-    xx += sign * gx * gx;
-    yy += sign * gy * gy;
-    xy += sign * gx * gy;
-  }
 };
 
 // Smaller eigenvalue of a structure tensor.
@@ -35,29 +33,54 @@ double MinEigen(const Tensor& t) {
 
 // Shi-Tomasi responses (MinEigen of the structure tensor over a 5 x 5 window of
 // the 8-bit Sobel images) centred at (u, v) and its four neighbours, as
-// {centre, u - 1, u + 1, v - 1, v + 1}. A neighbour's window is the centre's
-// with one line of 5 pixels left out and one taken in. Precondition: 3 px inside.
+// {centre, u - 1, u + 1, v - 1, v + 1}. The products of the 7 x 7 patch are
+// summed per column over the rows of each window (SSE2, 32-bit), then over the
+// window's columns: integer sums, so the values do not depend on the order.
+// Precondition: (u, v) at least 4 px inside the image (the row loads read
+// columns u - 3 .. u + 4).
 std::array<double, 5> MinEigenCross(const cv::Mat& du, const cv::Mat& dv, int u, int v) {
-  const auto g = [&](int x, int y, int sign, Tensor* t) {
-    t->Add(static_cast<int>(du.ptr<std::uint8_t>(y)[x]) - 128,
-           static_cast<int>(dv.ptr<std::uint8_t>(y)[x]) - 128, sign);
-  };
-  Tensor c;
-  for (int y = v - 2; y <= v + 2; ++y) {
-    for (int x = u - 2; x <= u + 2; ++x) g(x, y, 1, &c);
+  const __m128i zero = _mm_setzero_si128(), k128 = _mm_set1_epi16(128);
+  // rows[r][k]: products k (xx, yy, xy) of patch row r (v - 3 + r), columns u - 3 .. u + 4.
+  __m128i rows[7][3][2];
+  for (int r = 0; r < 7; ++r) {
+    const auto grad = [&](const cv::Mat& m) {
+      const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(m.ptr<std::uint8_t>(v - 3 + r) + u - 3));
+      return _mm_sub_epi16(_mm_unpacklo_epi8(b, zero), k128);
+    };
+    const __m128i gx = grad(du), gy = grad(dv);
+    // |products| <= 128^2: exact in 16 bits; widened to 32 before summing.
+    const __m128i p[3] = {_mm_mullo_epi16(gx, gx), _mm_mullo_epi16(gy, gy), _mm_mullo_epi16(gx, gy)};
+    for (int k = 0; k < 3; ++k) {
+      rows[r][k][0] = _mm_srai_epi32(_mm_unpacklo_epi16(p[k], p[k]), 16);
+      rows[r][k][1] = _mm_srai_epi32(_mm_unpackhi_epi16(p[k], p[k]), 16);
+    }
   }
-  Tensor left = c, right = c, up = c, down = c;
-  for (int k = -2; k <= 2; ++k) {
-    g(u + 2, v + k, -1, &left);
-    g(u - 3, v + k, 1, &left);
-    g(u - 2, v + k, -1, &right);
-    g(u + 3, v + k, 1, &right);
-    g(u + k, v + 2, -1, &up);
-    g(u + k, v - 3, 1, &up);
-    g(u + k, v - 2, -1, &down);
-    g(u + k, v + 3, 1, &down);
+  // Column sums over rows v-2 .. v+2 (centre), v-3 .. v+1 (up), v-1 .. v+3 (down).
+  alignas(16) std::int32_t cs[3][3][8];
+  for (int k = 0; k < 3; ++k) {
+    for (int h = 0; h < 2; ++h) {
+      __m128i c = rows[1][k][h];
+      for (int r = 2; r <= 5; ++r) c = _mm_add_epi32(c, rows[r][k][h]);
+      const __m128i up = _mm_add_epi32(_mm_sub_epi32(c, rows[5][k][h]), rows[0][k][h]);
+      const __m128i down = _mm_add_epi32(_mm_sub_epi32(c, rows[1][k][h]), rows[6][k][h]);
+      _mm_store_si128(reinterpret_cast<__m128i*>(&cs[0][k][4 * h]), c);
+      _mm_store_si128(reinterpret_cast<__m128i*>(&cs[1][k][4 * h]), up);
+      _mm_store_si128(reinterpret_cast<__m128i*>(&cs[2][k][4 * h]), down);
+    }
   }
-  return {MinEigen(c), MinEigen(left), MinEigen(right), MinEigen(up), MinEigen(down)};
+  // Window = (row set, first column index of 5): centre, left, right, up, down.
+  static constexpr int kWin[5][2] = {{0, 1}, {0, 0}, {0, 2}, {1, 1}, {2, 1}};
+  std::array<double, 5> out{};
+  for (int w = 0; w < 5; ++w) {
+    Tensor t;
+    int* sums[3] = {&t.xx, &t.yy, &t.xy};
+    for (int k = 0; k < 3; ++k) {
+      const std::int32_t* col = &cs[kWin[w][0]][k][kWin[w][1]];
+      *sums[k] = col[0] + col[1] + col[2] + col[3] + col[4];
+    }
+    out[static_cast<std::size_t>(w)] = MinEigen(t);
+  }
+  return out;
 }
 
 // Vertex offset of the parabola through (-1, a), (0, b), (1, c), in [-1, 1];
