@@ -181,6 +181,29 @@ std::vector<std::vector<int>> BucketCorners(const cv::Mat& grey, const FeatureOp
   return buckets;
 }
 
+// Sorts features by (v, u) with 0 <= v < height: counted into rows, then each
+// row (a few features) by u. The positions are distinct (one corner per pixel;
+// the fallback's corners lie in buckets without another corner), so the order
+// is the one any sort by (v, u) gives.
+void SortRowMajor(std::vector<Feature>* features, int height) {
+  std::vector<int> end(static_cast<std::size_t>(height) + 1, 0);
+  for (const Feature& f : *features) ++end[static_cast<std::size_t>(f.v) + 1];
+  for (int y = 0; y < height; ++y) end[y + 1] += end[y];
+  std::vector<Feature> sorted(features->size());
+  for (const Feature& f : *features) sorted[static_cast<std::size_t>(end[f.v]++)] = f;
+  int begin = 0;  // end[y] is now the end of row y
+  for (int y = 0; y < height; ++y) {
+    for (int i = begin + 1; i < end[y]; ++i) {
+      const Feature f = sorted[i];
+      int j = i;
+      for (; j > begin && sorted[j - 1].u > f.u; --j) sorted[j] = sorted[j - 1];
+      sorted[j] = f;
+    }
+    begin = end[y];
+  }
+  features->swap(sorted);
+}
+
 }  // namespace
 
 Status FeatureOptions::Validate() const {
@@ -236,9 +259,7 @@ Result<ImageFeatures> ExtractFeatures(const cv::Mat& grey, const FeatureOptions&
     }
   }
   // Row-major order (by v, then u): deterministic and cache-friendly for matching.
-  std::sort(out.features.begin(), out.features.end(), [](const Feature& a, const Feature& c) {
-    return a.v != c.v ? a.v < c.v : a.u < c.u;
-  });
+  SortRowMajor(&out.features, grey.rows);
   out.descriptors.reserve(out.features.size());
   for (const Feature& f : out.features) out.descriptors.push_back(DescriptorAt(out.du, out.dv, f.u, f.v));
   return out;
