@@ -38,9 +38,9 @@ struct Circle {
 
 // The 16 circle pixels in cyclic order (OpenCV's pattern).
 Circle MakeCircle(std::ptrdiff_t step) {
-  static constexpr int kUv[16][2] = {{0, 3},  {1, 3},   {2, 2},   {3, 1},   {3, 0},  {3, -1},
-                                     {2, -2}, {1, -3},  {0, -3},  {-1, -3}, {-2, -2}, {-3, -1},
-                                     {-3, 0}, {-3, 1},  {-2, 2},  {-1, 3}};
+  static constexpr int kUv[16][2] = {{0, 3},  {1, 3},  {2, 2},  {3, 1},   {3, 0},   {3, -1},
+                                     {2, -2}, {1, -3}, {0, -3}, {-1, -3}, {-2, -2}, {-3, -1},
+                                     {-3, 0}, {-3, 1}, {-2, 2}, {-1, 3}};
   Circle c;
   for (int k = 0; k < 16; ++k) c.off[k] = kUv[k][0] + kUv[k][1] * step;
   return c;
@@ -56,7 +56,7 @@ __attribute__((target("avx2"))) inline __m256i load(const std::uint8_t* q) {
 __attribute__((target("avx2"))) inline __m256i MaxArcMin(const __m256i* d) {
   __m256i m2[8], m4[8];
   for (int j = 0; j < 8; ++j) m2[j] = _mm256_min_epu8(d[2 * j + 1], d[(2 * j + 2) & 15]);  // d[2j+1 .. 2j+2]
-  for (int j = 0; j < 8; ++j) m4[j] = _mm256_min_epu8(m2[j], m2[(j + 1) & 7]);            // d[2j+1 .. 2j+4]
+  for (int j = 0; j < 8; ++j) m4[j] = _mm256_min_epu8(m2[j], m2[(j + 1) & 7]);             // d[2j+1 .. 2j+4]
   __m256i best = _mm256_setzero_si256();
   for (int j = 0; j < 8; ++j) {
     const __m256i a = _mm256_min_epu8(m4[j], m4[(j + 2) & 7]);  // d[2j+1 .. 2j+8]
@@ -93,7 +93,8 @@ __attribute__((target("avx2"))) inline void ScoreBlock(const std::uint8_t* p, co
   for (int k = 0; k < 16; ++k) d[k] = _mm256_subs_epu8(load(p + c.off[k]), v);
   const __m256i m = _mm256_max_epu8(mb, MaxArcMin(d));
   // Corner: m > t; score m - 1.
-  const __m256i corner = _mm256_xor_si256(_mm256_cmpeq_epi8(_mm256_subs_epu8(m, t), zero), _mm256_set1_epi8(-1));
+  const __m256i corner =
+      _mm256_xor_si256(_mm256_cmpeq_epi8(_mm256_subs_epu8(m, t), zero), _mm256_set1_epi8(-1));
   const __m256i score = _mm256_and_si256(_mm256_sub_epi8(m, _mm256_set1_epi8(1)), corner);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), score);
 }

@@ -1,6 +1,8 @@
 // ExtractFeatures' sub-pixel positions against the definition in features.h:
 // a parabola through the Shi-Tomasi responses (5 x 5 structure tensor of the
 // 8-bit Sobel images) at the corner and its four neighbours, per axis.
+#include "asv/vision/features.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "asv/vision/descriptor.h"
-#include "asv/vision/features.h"
 
 namespace asv::vision {
 namespace {
