@@ -55,6 +55,20 @@ inline __m128i QuarterPlus128(__m128i s) {
   return _mm_srai_epi16(_mm_add_epi16(_mm_add_epi16(x, _mm_set1_epi16(1)), odd), 2);
 }
 
+// The vertical pass of Sobel8Row for columns [x, w), one at a time, and the
+// replicated columns -1 and w of s and d.
+inline void VerticalPassTail(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t* c, int x, int w,
+                             std::int16_t* s, std::int16_t* d) {
+  for (; x < w; ++x) {
+    s[x + 1] = static_cast<std::int16_t>(a[x] + 2 * b[x] + c[x]);
+    d[x + 1] = static_cast<std::int16_t>(c[x] - a[x]);
+  }
+  s[0] = s[1];
+  d[0] = d[1];
+  s[w + 1] = s[w];
+  d[w + 1] = d[w];
+}
+
 // One output row of ComputeSobel8 from the input rows above (a), at (b) and
 // below (c) it, replicated at the image's top and bottom by the caller. Two
 // passes: the vertical smoothing a + 2b + c and difference c - a of every
@@ -77,14 +91,7 @@ void Sobel8Row(const std::uint8_t* a, const std::uint8_t* b, const std::uint8_t*
     store(d + x + 1, _mm_sub_epi16(cl, al));
     store(d + x + 9, _mm_sub_epi16(ch, ah));
   }
-  for (; x < w; ++x) {
-    s[x + 1] = static_cast<std::int16_t>(a[x] + 2 * b[x] + c[x]);
-    d[x + 1] = static_cast<std::int16_t>(c[x] - a[x]);
-  }
-  s[0] = s[1];
-  d[0] = d[1];
-  s[w + 1] = s[w];
-  d[w + 1] = d[w];
+  VerticalPassTail(a, b, c, x, w, s, d);
   x = 0;
   for (; x + 8 <= w; x += 8) {
     const auto load = [x](const std::int16_t* p, int k) {
@@ -128,14 +135,7 @@ __attribute__((target("avx2"))) void Sobel8RowAvx2(const std::uint8_t* a, const 
                         _mm256_add_epi16(_mm256_add_epi16(ra, rc), _mm256_add_epi16(rb, rb)));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(d + x + 1), _mm256_sub_epi16(rc, ra));
   }
-  for (; x < w; ++x) {
-    s[x + 1] = static_cast<std::int16_t>(a[x] + 2 * b[x] + c[x]);
-    d[x + 1] = static_cast<std::int16_t>(c[x] - a[x]);
-  }
-  s[0] = s[1];
-  d[0] = d[1];
-  s[w + 1] = s[w];
-  d[w + 1] = d[w];
+  VerticalPassTail(a, b, c, x, w, s, d);
   x = 0;
   for (; x + 16 <= w; x += 16) {
     const __m256i gx = _mm256_sub_epi16(Load16(s + x + 2), Load16(s + x));
