@@ -162,20 +162,17 @@ double ReferencePitch(const SupervisorContext& ctx, SimTimeNs t) {
 // clock was on at the tick's start (before the hold set it back).
 void HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& blocking, int turn_segment, int seg) {
   const MicroSpec& m = ctx.micros.front();
-  // A let-go bound resumes on such a descent (EndLetGo): no quick let-go there.
-  const bool steep_descent = m.has_goal && ctx.descent_replans < kMaxDescentReplans &&
-                             ReferencePitch(ctx, t) < -ctx.opt.camera_half_vfov_rad;
   if (ctx.governor_stall_s >= kLookAfterS && static_cast<int>(ctx.looked_at.size()) < kMaxLooks && m.has_goal &&
       !LookedAt(ctx, blocking)) {
     ctx.look_at = blocking;
-  } else if (ctx.governor_stall_s >= kGovernorStallS && steep_descent) {
+  } else if (ctx.governor_stall_s >= kGovernorStallS && m.has_goal && ctx.descent_replans < kMaxDescentReplans &&
+             ReferencePitch(ctx, t) < -ctx.opt.camera_half_vfov_rad) {
     // A descent steeper than the camera sees, held by unknown space below:
     // not let go (it would lower the body onto what nobody has seen); look
     // and plan again, where the planner's descent rule knows those cubes.
     ++ctx.descent_replans;
     ctx.look_at = blocking;
-  } else if (ctx.governor_stall_s >= kGovernorStallS ||
-             (ctx.governor_stall_s > 0 && !steep_descent && LetGoAt(ctx, blocking))) {
+  } else if (ctx.governor_stall_s >= kGovernorStallS || (ctx.governor_stall_s > 0 && LetGoAt(ctx, blocking))) {
     const bool turn = turn_segment >= 0;
     // Unknown space the camera has faced through the look and the hold and
     // not mapped: a surface the matcher cannot match from this close (a
