@@ -58,25 +58,13 @@ class HoldExecutor final : public MicroExecutor {
 //  - held still by unknown space for kLookAfterS, the governor asks for a
 //    look (ctx.look_at: the reaction controller turns the camera there and
 //    plans again), at most kMaxLooks per macro-action and not twice at the
-//    same cube (LookedAt); past those, held still for kGovernorStallS by a
-//    point in the camera's stereo view (InCameraView), the vehicle steps
-//    back from it, level and without turning, and plans again
-//    (ctx.step_back_to, at most kMaxStepBacks per macro-action): a surface
-//    that close and still unknown is one the matcher cannot match from
-//    there (a plain face filling the view), and from farther its outline
-//    and texture match. Otherwise, held still for kGovernorStallS, the bound
-//    lets go (event unknown_stall) of unknown space out of the camera's view
-//    (the camera cannot see there: a climb, mostly), and holds on before
-//    unknown space in it; held so with no step back left, it lets go of all
-//    unknown space. Held again within two cubes of where a let-go of this
-//    macro-action was held (LetGoAt), the flight is let go at once. The
+//    same cube (LookedAt); past those, held still
+//    for kGovernorStallS the bound lets go (event unknown_stall): the camera
+//    cannot see there (a climb, mostly; or a surface too plain to map). The
 //    let-go is for the space that held it: once the reference has moved
 //    farther than that point plus the vehicle radius from where it was let
 //    go, at the next knot (on another segment of the trajectory) the bound
-//    holds again (event unknown_bound_rearmed), and at the next turn on the
-//    spot however near (its sweep is other space); a let-go turn on the spot
-//    (below) covers that turn only, and the bound holds again on the
-//    segment after it, however short the flight there. A
+//    holds again (event unknown_bound_rearmed). A
 //    descent steeper than the camera sees (pitch < -camera_half_vfov_rad) is
 //    not let go: it would lower the body onto what nobody has seen. Held
 //    there, the vehicle looks and plans again instead, and a let-go bound
@@ -103,7 +91,6 @@ constexpr double kGovernorStallS = 1.5;
 constexpr double kLookAfterS = 1.0;
 constexpr int kMaxLooks = 6;
 constexpr int kMaxDescentReplans = 2;
-constexpr int kMaxStepBacks = 2;
 constexpr double kUnknownSideMinM = 0.05;
 constexpr double kUnknownSideMaxM = 0.30;
 constexpr double kKnotTurnCheckS = 0.1;
@@ -132,16 +119,6 @@ bool LookedAt(const SupervisorContext& ctx, const Eigen::Vector3d& q) {
   return false;
 }
 
-// Whether a let-go of this macro-action was for the space of `q` (a point
-// within two cubes of one that held a let-go flight): held there again, the
-// flight is let go at once, not after another kGovernorStallS.
-bool LetGoAt(const SupervisorContext& ctx, const Eigen::Vector3d& q) {
-  const double near = 2.0 * ctx.grid->resolution();
-  for (const auto& p : ctx.let_go_at)
-    if ((p - q).norm() < near) return true;
-  return false;
-}
-
 // The pitch of the way ahead, radians: from the reference to the first knot
 // of the running trajectory past it by more than a cube (the same whether the
 // clock is held at a knot or moving; 0 when none is).
@@ -157,10 +134,7 @@ double ReferencePitch(const SupervisorContext& ctx, SimTimeNs t) {
 
 // The reaction to a flight held still by unknown space at `blocking` for
 // ctx.governor_stall_s: a look there, a descent planned again, or the let-go.
-// `turn_segment`: the trajectory segment of the turn on the spot whose sweep
-// holds it, -1 when the way ahead does; `seg`: the segment the trajectory's
-// clock was on at the tick's start (before the hold set it back).
-void HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& blocking, int turn_segment, int seg) {
+void HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& blocking) {
   const MicroSpec& m = ctx.micros.front();
   if (ctx.governor_stall_s >= kLookAfterS && static_cast<int>(ctx.looked_at.size()) < kMaxLooks && m.has_goal &&
       !LookedAt(ctx, blocking)) {
@@ -172,47 +146,13 @@ void HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& b
     // and plan again, where the planner's descent rule knows those cubes.
     ++ctx.descent_replans;
     ctx.look_at = blocking;
-  } else if (ctx.governor_stall_s >= kGovernorStallS || (ctx.governor_stall_s > 0 && LetGoAt(ctx, blocking))) {
-    const bool turn = turn_segment >= 0;
-    // Unknown space the camera has faced through the look and the hold and
-    // not mapped: a surface the matcher cannot match from this close (a
-    // plain face fills the view), not space it cannot see. Step back and
-    // look from farther, where its outline and texture match.
-    const bool in_view = !turn && ctx.InCameraView(blocking);
-    if (in_view && m.has_goal && ctx.step_backs < kMaxStepBacks) {
-      if (auto to = ctx.StepBackTarget(ctx.last_ref.p_W, blocking, ctx.last_ref.yaw_rad)) {
-        ++ctx.step_backs;
-        ctx.step_back_from = blocking;
-        ctx.step_back_to = *to;
-        return;
-      }
-    }
-    // The let-go: for unknown space out of the camera's view (the bound
-    // still holds before unknown space in view), or, held in view with no
-    // step back left, for all of it. A turn's let-go covers up to its own
-    // segment (the clock may still be on the leg before it) and no
-    // distance: the turn moves none.
+  } else if (ctx.governor_stall_s >= kGovernorStallS) {
     ctx.governor_released = true;
-    ctx.governor_released_all = in_view;
-    if (!LetGoAt(ctx, blocking)) ctx.let_go_at.push_back(blocking);
     ctx.governor_release_p = ctx.last_ref.p_W;
-    ctx.governor_release_segment = turn ? std::max(turn_segment, seg) : seg;
-    ctx.governor_release_reach_m =
-        turn ? 0.0 : (blocking - ctx.last_ref.p_W).norm() + ctx.opt.vehicle_radius_m;
-    ctx.log->Emit(t, "unknown_stall")
-        .Add("micro", m.name)
-        .Add("held_s", ctx.governor_stall_s)
-        .Add("unknown_at", fmt::format("{:.2f},{:.2f},{:.2f}", blocking.x(), blocking.y(), blocking.z()))
-        .Add("turn", turn)
-        .Add("in_view", in_view);
-    ctx.governor_stall_s = 0.0;
+    ctx.governor_release_segment = ctx.TrajectorySegment(t);
+    ctx.governor_release_reach_m = (blocking - ctx.last_ref.p_W).norm() + ctx.opt.vehicle_radius_m;
+    ctx.log->Emit(t, "unknown_stall").Add("micro", m.name).Add("held_s", ctx.governor_stall_s);
   }
-}
-
-// Whether segment `seg` of the running trajectory is a turn on the spot.
-bool IsTurnOnTheSpot(const SupervisorContext& ctx, int seg) {
-  if (seg < 0 || seg + 1 >= static_cast<int>(ctx.traj_path.size())) return false;
-  return (ctx.traj_path[static_cast<size_t>(seg) + 1].p - ctx.traj_path[static_cast<size_t>(seg)].p).norm() <= 1e-3;
 }
 
 // The point in unknown space that the turn on the spot the trajectory flies
@@ -220,39 +160,15 @@ bool IsTurnOnTheSpot(const SupervisorContext& ctx, int seg) {
 // such a point exists; the answer is kept for kKnotTurnCheckS of the same segment.
 std::optional<Eigen::Vector3d> BlockedKnotTurn(SupervisorContext& ctx, SimTimeNs t) {
   const int seg = ctx.TrajectorySegment(t);
-  if (!IsTurnOnTheSpot(ctx, seg)) return std::nullopt;
+  if (seg + 1 >= static_cast<int>(ctx.traj_path.size())) return std::nullopt;
+  const Waypoint& a = ctx.traj_path[static_cast<size_t>(seg)];
   const Waypoint& b = ctx.traj_path[static_cast<size_t>(seg) + 1];
+  if ((b.p - a.p).norm() > 1e-3) return std::nullopt;
   if (seg == ctx.knot_turn_segment && t - ctx.knot_turn_t < SecondsToNs(kKnotTurnCheckS)) return ctx.knot_turn_hit;
   ctx.knot_turn_segment = seg;
   ctx.knot_turn_t = t;
   ctx.knot_turn_hit = TurnSweepUnknown(*ctx.grid, b.p, ctx.last_ref.yaw_rad, b.yaw_rad);
   return ctx.knot_turn_hit;
-}
-
-// Ends a let-go where it no longer applies: past the space that held it at
-// the next knot (or at the next turn on the spot), and on a descent steeper
-// than the camera sees (kMaxDescentReplans times per macro-action).
-void EndLetGo(SupervisorContext& ctx, SimTimeNs t) {
-  if (!ctx.governor_released) return;
-  const auto end = [&ctx, t](const char* event) {
-    ctx.governor_released = false;
-    ctx.governor_released_all = false;
-    ctx.governor_stall_s = 0.0;
-    ctx.log->Emit(t, event)
-        .Add("micro", ctx.micros.front().name)
-        .Add("moved_m", (ctx.last_ref.p_W - ctx.governor_release_p).norm());
-  };
-  const int seg = ctx.TrajectorySegment(t);
-  // The let-go was for the space that held it: once the hull is past that
-  // point, at the next knot, the trajectory flies elsewhere (or turns there)
-  // and the bound holds again.
-  if (seg > ctx.governor_release_segment &&
-      ((ctx.last_ref.p_W - ctx.governor_release_p).norm() >= ctx.governor_release_reach_m ||
-       IsTurnOnTheSpot(ctx, seg))) {
-    end("unknown_bound_rearmed");
-  } else if (ctx.descent_replans < kMaxDescentReplans && ReferencePitch(ctx, t) < -ctx.opt.camera_half_vfov_rad) {
-    end("unknown_bound_resumed");
-  }
 }
 
 // Returns the rate of the trajectory's clock this tick (1: not slowed).
@@ -262,8 +178,6 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   ctx.governor_t = t;
   if (!m.monitored || !ctx.MapKeepsUnknown() || prev < 0 || t <= prev) return 1.0;
   const double dt = NsToSeconds(t - prev);
-  EndLetGo(ctx, t);
-  const int seg = ctx.TrajectorySegment(t);
   if (!ctx.governor_released) {
     if (const auto hit = BlockedKnotTurn(ctx, t)) {
       if (ctx.governor_stall_s == 0.0) {
@@ -272,7 +186,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
       }
       ctx.micro_t0 += SecondsToNs(dt);
       ctx.governor_stall_s += dt;
-      HeldByUnknown(ctx, t, *hit, seg, seg);
+      HeldByUnknown(ctx, t, *hit);
       return 0.0;
     }
   }
@@ -280,12 +194,29 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const double v = ctx.traj->Sample(Elapsed(ctx, t)).v_W.norm();
   double v_free = std::numeric_limits<double>::infinity();
   Eigen::Vector3d blocking = Eigen::Vector3d::Zero();
-  int blocking_turn = -1;
-  if (!ctx.governor_released_all) {
+  if (ctx.governor_released && ctx.TrajectorySegment(t) != ctx.governor_release_segment &&
+      (ctx.last_ref.p_W - ctx.governor_release_p).norm() > ctx.governor_release_reach_m) {
+    // The let-go was for the space that held it: once the hull is past that
+    // point, at the next knot, the trajectory flies elsewhere (or turns
+    // there) and the bound holds again.
+    ctx.governor_released = false;
+    ctx.governor_stall_s = 0.0;
+    ctx.log->Emit(t, "unknown_bound_rearmed")
+        .Add("micro", m.name)
+        .Add("moved_m", (ctx.last_ref.p_W - ctx.governor_release_p).norm());
+  }
+  if (ctx.governor_released && ctx.descent_replans < kMaxDescentReplans &&
+      ReferencePitch(ctx, t) < -ctx.opt.camera_half_vfov_rad) {
+    ctx.governor_released = false;
+    ctx.governor_stall_s = 0.0;
+    ctx.log->Emit(t, "unknown_bound_resumed")
+        .Add("micro", m.name)
+        .Add("moved_m", (ctx.last_ref.p_W - ctx.governor_release_p).norm());
+  }
+  if (!ctx.governor_released) {
     const double look = ctx.opt.vehicle_radius_m + v * v / (2 * a) + ctx.grid->resolution();
     const double side = std::clamp(ctx.SegmentMinDistance(t), kUnknownSideMinM, kUnknownSideMaxM);
-    v_free = std::sqrt(2 * a * std::max(0.0, ctx.FreeDistanceAhead(t, look, side, &blocking, &blocking_turn,
-                                                                   ctx.governor_released)));
+    v_free = std::sqrt(2 * a * std::max(0.0, ctx.FreeDistanceAhead(t, look, side, &blocking)));
   }
   bool low = false;
   const double v_clear = ClearanceSpeed(ctx, t, &low);
@@ -302,7 +233,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const double rate = v_allow / v;
   ctx.micro_t0 += SecondsToNs(dt * (1.0 - rate));
   ctx.governor_stall_s = (rate < 1e-3 && v_free <= v_clear) ? ctx.governor_stall_s + dt : 0.0;
-  HeldByUnknown(ctx, t, blocking, blocking_turn, seg);
+  HeldByUnknown(ctx, t, blocking);
   return rate;
 }
 

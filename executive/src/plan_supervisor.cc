@@ -61,9 +61,6 @@ Status PlanSupervisorOptions::Validate() const {
     return Status::InvalidInput("unknown_max_descent_rad must be in (0, pi/2]");
   if (!(camera_half_vfov_rad > 0 && camera_half_vfov_rad <= 1.5707963267948966))
     return Status::InvalidInput("camera_half_vfov_rad must be in (0, pi/2]");
-  if (!(camera_half_hfov_rad > 0 && camera_half_hfov_rad < 1.5707963267948966) || !(stereo_baseline_m >= 0) ||
-      !(stereo_min_range_m > 0))
-    return Status::InvalidInput("camera_half_hfov_rad must be in (0, pi/2), the stereo baseline >= 0 and its range > 0");
   return Status::Ok();
 }
 
@@ -164,10 +161,6 @@ struct PlanSupervisor::Impl {
         Apply(t, reactions.LookAtUnknown(t));
         return std::nullopt;
       }
-      if (o.status == MicroStatus::kRunning && ctx.step_back_from) {
-        Apply(t, reactions.StepBackFromUnknown(t));
-        return std::nullopt;
-      }
       if (o.status == MicroStatus::kRunning) return std::nullopt;
       if (o.status == MicroStatus::kFailed) {
         Finish(false, o.message);
@@ -235,8 +228,6 @@ void PlanSupervisor::Start(SimTimeNs /*t*/, const MacroAction& action) {
   d.ctx.micro_started = false;
   d.ctx.looked_at.clear();
   d.ctx.descent_replans = 0;
-  d.ctx.step_backs = 0;
-  d.ctx.let_go_at.clear();
   d.pending_result.reset();
   for (auto& m : ExpandMacro(action, d.ctx.Pose(), d.ctx.bounds, ExpansionFrom(d.ctx.opt))) d.ctx.micros.push_back(m);
 }

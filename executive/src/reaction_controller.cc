@@ -185,30 +185,6 @@ QueueEdit ReactionController::LookAtUnknown(SimTimeNs t) {
   return e;
 }
 
-QueueEdit ReactionController::StepBackFromUnknown(SimTimeNs t) {
-  SupervisorContext& c = *ctx_;
-  const Eigen::Vector3d q = *c.step_back_from, to = *c.step_back_to;
-  c.step_back_from.reset();
-  c.step_back_to.reset();
-  ++c.stats.nr;
-  const MicroSpec& m = c.micros.front();
-  const Eigen::Vector3d p = c.last_ref.p_W;
-  c.stats.replan_points.push_back(p);
-  c.log->Emit(t, "unknown_in_view")
-      .Add("at", Xyz(q))
-      .Add("to", Xyz(to))
-      .Add("micro", m.name)
-      .Add("step_back", static_cast<std::int64_t>(c.step_backs))
-      .Add("reaction", std::string("step_back"));
-  QueueEdit e;
-  e.pop_front = true;
-  e.push_front.push_back(StraightMicro("step_back", ControlMode::kFreeFlight, to, c.last_ref.yaw_rad,
-                                       c.opt.speed_min_mps));
-  e.push_front.push_back(HoldMicro("look_dwell", ControlMode::kHover, options_.look_dwell_s));
-  if (!c.FrontIsEscapeBeforePlan()) e.push_front.push_back(PlanToMicro(m.goal, m.cautious));
-  return e;
-}
-
 std::optional<QueueEdit> ReactionController::CheckHullClearance(SimTimeNs t) {
   SupervisorContext& c = *ctx_;
   if (!c.MapKeepsUnknown()) return std::nullopt;

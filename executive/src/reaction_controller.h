@@ -86,17 +86,6 @@ class ReactionController {
   // reaction "look". Precondition:
   // ctx.look_at is set and a monitored trajectory to a goal is the front.
   QueueEdit LookAtUnknown(SimTimeNs t);
-  // The step back: held still after its look by unknown space in the
-  // camera's view (ctx.step_back_from, see micro_executors.cc), the vehicle
-  // flies straight and level, without turning, to ctx.step_back_to (away
-  // from that point; SupervisorContext::StepBackTarget), hovers for
-  // look_dwell_s and plans to the goal again (an interrupted escape is
-  // dropped: its plan to the goal follows). Backing away along its view the
-  // camera sees the space from farther and from distinct positions (which
-  // the map's hovering guard asks of an obstacle's inliers). Event
-  // unknown_in_view with reaction "step_back". Precondition: both are set
-  // and a monitored trajectory to a goal is the front.
-  QueueEdit StepBackFromUnknown(SimTimeNs t);
 
   // Degraded pose: brake (when moving), then hover where the vehicle stopped;
   // the front micro-action stays suspended. Flights in free-flight or approach

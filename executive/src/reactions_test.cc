@@ -16,16 +16,96 @@
 #include "asv/executive/plan_supervisor.h"
 #include "asv/mapping/voxel_grid.h"
 #include "reaction_controller.h"
-#include "reactions_test_fixture.h"
 
 namespace asv::executive {
 namespace {
 
-using reaction_tests::Fill;
-using reaction_tests::Flight;
-using reaction_tests::kBounds;
-using reaction_tests::kFrame;
-using reaction_tests::kTick;
+class IdealVehicle final : public VehicleInterface {
+ public:
+  explicit IdealVehicle(const Eigen::Vector3d& p) { state_.T_W_B = PoseFromYaw(p, 0.0); }
+  VehicleState State() const override { return state_; }
+  Status SetMode(ControlMode m) override {
+    state_.mode = m;
+    return Status::Ok();
+  }
+  void SendReference(const Reference& r) override {
+    // The brake stops where it is; every other mode tracks the reference.
+    if (state_.mode == ControlMode::kBrake) {
+      state_.v_W.setZero();
+      return;
+    }
+    state_.T_W_B = PoseFromYaw(r.p_W + offset, r.yaw_rad);
+    state_.v_W = r.v_W;
+  }
+  // A constant tracking error: the vehicle sits this far from its reference.
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+
+ private:
+  VehicleState state_;
+};
+
+constexpr SimTimeNs kTick = 10'000'000;  // 100 Hz
+constexpr SimTimeNs kFrame = 66'666'667;  // 15 Hz perception
+
+const Aabb kBounds{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(8, 4, 3)};
+
+mapping::VoxelGridOptions GridOptions(bool keeps_unknown) {
+  mapping::VoxelGridOptions g;
+  g.max_distance_m = 2.0;
+  if (keeps_unknown) g.initial_state = mapping::CellState::kUnknown;
+  return g;
+}
+
+// Marks every cube of the box [lo, hi] with state s.
+void Fill(mapping::VoxelGrid* grid, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, mapping::CellState s) {
+  std::vector<Eigen::Vector3d> pts;
+  const double h = grid->resolution();
+  for (double x = lo.x(); x <= hi.x() + 1e-9; x += h)
+    for (double y = lo.y(); y <= hi.y() + 1e-9; y += h)
+      for (double z = lo.z(); z <= hi.z() + 1e-9; z += h) pts.emplace_back(x, y, z);
+  grid->SetStates(pts, s);
+}
+
+struct Flight {
+  Flight(bool keeps_unknown, const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+         PlanSupervisorOptions o = {})
+      : vehicle(start), grid(GridOptions(keeps_unknown)) {
+    o.seed = 5;
+    EXPECT_TRUE(vehicle.SetMode(ControlMode::kHover).ok());
+    ps = std::make_unique<PlanSupervisor>(&grid, kBounds, &vehicle, &log, o);
+    action.id = 1;
+    action.kind = MacroKind::kMoveTo;
+    action.goal = GoalKind::kGoTo;
+    action.args.pose = Waypoint{goal, 0.0};
+  }
+  void Start() { ps->Start(t, action); }
+  // Runs until `until` (or the macro-action's end); `each_frame` at 15 Hz.
+  template <typename F>
+  void Run(SimTimeNs until, F each_frame) {
+    for (; t < until && !result; t += kTick) {
+      if (t >= next_frame) {
+        each_frame(t);
+        ps->OnMapUpdated(t);
+        next_frame += kFrame;
+      }
+      result = ps->Step(t);
+    }
+  }
+  void Run(SimTimeNs until) {
+    Run(until, [](SimTimeNs) {});
+  }
+  int Count(const std::string& type) const { return log.Count(type); }
+  Eigen::Vector3d p() const { return vehicle.State().T_W_B.translation(); }
+
+  IdealVehicle vehicle;
+  mapping::VoxelGrid grid;
+  EventLog log;
+  std::unique_ptr<PlanSupervisor> ps;
+  MacroAction action;
+  SimTimeNs t = 0;
+  SimTimeNs next_frame = 0;
+  std::optional<MacroResult> result;
+};
 
 // ---- Hysteresis -----------------------------------------------------------
 
@@ -132,6 +212,83 @@ TEST(UnknownSpace, UnknownBesideThePathStopsTheHullAndIsLookedAt) {
   }
 }
 
+// The flight around a block: up from (1, 0.8), then east to (6, 3.2) past
+// the block x in [2, 8], y in [0, 2.2] (the room observed free), started and
+// planned. Its first path's corner is the knot with the largest turn of
+// heading: `turn` (signed, radians) and the heading into it.
+struct AroundTheBlock {
+  AroundTheBlock() : f(true, {1, 0.8, 1}, {6, 3.2, 1}) {
+    Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+    Fill(&f.grid, {2.05, 0.05, 0.05}, {7.95, 2.15, 2.95}, mapping::CellState::kObstacle);
+    f.Start();
+    f.Run(SecondsToNs(0.2));
+    if (f.ps->stats().planned_paths.empty()) return;
+    path = f.ps->stats().planned_paths.front();
+    for (size_t i = 1; i + 1 < path.size(); ++i) {
+      const Eigen::Vector3d a = path[i].p - path[i - 1].p, b = path[i + 1].p - path[i].p;
+      const double h1 = std::atan2(a.y(), a.x()), d = WrapAngle(std::atan2(b.y(), b.x()) - h1);
+      if (std::abs(d) > std::abs(turn)) {
+        turn = d;
+        knot = i;
+        heading_in = h1;
+      }
+    }
+  }
+  Flight f;
+  Path path;
+  size_t knot = 0;  // 0: no path
+  double turn = 0.0, heading_in = 0.0;
+};
+
+// A flight around a block (the room observed free): up from (1, 0.8), then
+// east to (6, 3.2), turning on the spot at the plan's corner knot. When the
+// vehicle stops at that knot, a cube that the body's trailing corner would
+// sweep beside it becomes unknown: a surface nobody has seen may stand there.
+// The turn is held (knot_turn_held) and the corner stays out of the cube
+// until the bound lets go (unknown_stall). Mapped free again once the hold
+// began, the turn goes on without a let-go and the flight arrives.
+TEST(UnknownSpace, ATurnAtAKnotIsHeldWhileItsSweepMeetsUnknownSpace) {
+  for (const bool mapped : {false, true}) {
+    AroundTheBlock flight;
+    Flight& f = flight.f;
+    ASSERT_GE(flight.knot, 1u);
+    const double turn = flight.turn, heading_in = flight.heading_in;
+    ASSERT_GT(std::abs(turn), DegToRad(30.0)) << "the plan turns the corner at one knot";
+    const Eigen::Vector3d k = flight.path[flight.knot].p;
+    // The trailing corner (at -135 degrees from the heading, turning left;
+    // mirrored turning right) sweeps from there on by the turn: halfway along
+    // its arc, 0.345 m out, lies a point outside the box before and after the
+    // turn that the corner passes through.
+    const double sgn = turn > 0 ? 1.0 : -1.0;
+    const double side = heading_in + sgn * (DegToRad(-135.0) + 0.5 * std::abs(turn));
+    const Eigen::Vector3d q = k + 0.345 * Eigen::Vector3d(std::cos(side), std::sin(side), 0.0);
+    bool made_unknown = false, mapped_again = false, entered_before_let_go = false;
+    f.Run(SecondsToNs(120), [&](SimTimeNs) {
+      const VehicleState s = f.vehicle.State();
+      if (!made_unknown && (s.T_W_B.translation() - k).norm() < 0.03 && s.v_W.norm() < 0.02) {
+        f.grid.SetState(q, mapping::CellState::kUnknown);
+        made_unknown = true;
+      }
+      if (mapped && made_unknown && !mapped_again && f.Count("knot_turn_held") > 0) {
+        f.grid.SetState(q, mapping::CellState::kFree);
+        mapped_again = true;
+      }
+      // Is q inside the level body box at the true pose?
+      const Eigen::Vector3d b = s.T_W_B.linear().transpose() * (q - s.T_W_B.translation());
+      const Eigen::Vector3d half = 0.5 * VehicleBodySize();
+      const bool inside = std::abs(b.x()) < half.x() && std::abs(b.y()) < half.y();
+      if (made_unknown && !mapped_again && inside && f.Count("unknown_stall") == 0) entered_before_let_go = true;
+    });
+    ASSERT_TRUE(made_unknown) << "the vehicle stopped at the corner knot";
+    EXPECT_GE(f.Count("knot_turn_held"), 1) << mapped;
+    EXPECT_FALSE(entered_before_let_go) << mapped;
+    ASSERT_TRUE(f.result.has_value());
+    EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+    if (mapped) {
+      EXPECT_EQ(f.Count("unknown_stall"), 0);
+    }
+  }
+}
 
 // Runs the flight for `until` and returns the largest x of the vehicle from
 // its first planned path on (after any back-off).
@@ -408,6 +565,67 @@ TEST(PoseLoss, BacksAwayWithoutTurningWhenThePoseStaysLost) {
     }
     EXPECT_NEAR(f.p().y(), held->y(), 1e-6);
   }
+}
+
+// Two cubes on a level flight's line that no look can map (the map is never
+// updated): held still before the first, after its looks the bound lets go,
+// for the rest of the level flight's one segment (the camera faces where it
+// goes), so it is not held again before the second; within a segment a
+// let-go bound resumes only on a descent steeper than the camera sees.
+TEST(UnknownSpace, ALevelLetGoStaysLetGo) {
+  Flight f(true, {1, 2, 1}, {7, 2, 1});
+  Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+  for (const double x : {3.05, 5.05}) f.grid.SetState({x, 2.05, 1.05}, mapping::CellState::kUnknown);
+  f.Start();
+  f.Run(SecondsToNs(150));
+  ASSERT_TRUE(f.result.has_value());
+  EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+  EXPECT_EQ(f.Count("unknown_bound_resumed"), 0);
+  EXPECT_EQ(f.Count("unknown_stall"), 1);
+}
+
+// A let-go is for the space that held it, not for the rest of the flight:
+// around a block (up, then east at its corner knot), one cube on each leg's
+// line that no look maps. Held before the first, the bound lets go; past
+// that cube and the corner it holds again (unknown_bound_rearmed), so the
+// second is met held still as well: it is looked at (and the plan from
+// there passes beside it) instead of being flown into.
+TEST(UnknownSpace, ALetGoEndsAtTheNextKnotPastTheSpaceThatHeldIt) {
+  AroundTheBlock flight;
+  Flight& f = flight.f;
+  const Path& path = flight.path;
+  const size_t knot = flight.knot;
+  ASSERT_GE(knot, 1u);
+  ASSERT_GT(std::abs(flight.turn), DegToRad(30.0)) << "the plan turns the corner at one knot";
+  const Eigen::Vector3d first = path[knot - 1].p + 0.6 * (path[knot].p - path[knot - 1].p);
+  // 1.5 m along the path past the corner.
+  Eigen::Vector3d second = path.back().p;
+  double left = 1.5;
+  for (size_t i = knot; i + 1 < path.size(); ++i) {
+    const double len = (path[i + 1].p - path[i].p).norm();
+    if (len >= left) {
+      second = path[i].p + (left / len) * (path[i + 1].p - path[i].p);
+      break;
+    }
+    left -= len;
+  }
+  ASSERT_GT((first - path[0].p).norm(), 0.6);
+  ASSERT_GT((second - path[knot].p).norm(), 1.0);
+  f.grid.SetState(first, mapping::CellState::kUnknown);
+  f.grid.SetState(second, mapping::CellState::kUnknown);
+  bool entered_second_unheld = false;
+  f.Run(SecondsToNs(200), [&](SimTimeNs) {
+    // The second point inside the body's box before the bound held there?
+    const Eigen::Vector3d b = f.vehicle.State().T_W_B.inverse() * second;
+    if ((b.cwiseAbs() - 0.5 * VehicleBodySize()).maxCoeff() < 0 && f.Count("unknown_ahead") < 2)
+      entered_second_unheld = true;
+  });
+  ASSERT_TRUE(f.result.has_value());
+  EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+  EXPECT_EQ(f.Count("unknown_stall"), 1);  // at the first
+  EXPECT_EQ(f.Count("unknown_bound_rearmed"), 1);
+  EXPECT_EQ(f.Count("unknown_ahead"), 2);  // a look at each
+  EXPECT_FALSE(entered_second_unheld);
 }
 
 // The pose is lost halfway through the first turn on the spot (the camera

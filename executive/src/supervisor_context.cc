@@ -11,7 +11,6 @@
 #include "asv/core/vehicle_body.h"
 #include "asv/planning/refine_rrt.h"
 #include "asv/planning/stop_condition.h"
-#include "stereo_view.h"
 #include "turn_sweep.h"
 
 namespace asv::executive {
@@ -246,19 +245,6 @@ std::optional<Eigen::Vector3d> SupervisorContext::BackOffTarget(const Eigen::Vec
   });
 }
 
-std::optional<Eigen::Vector3d> SupervisorContext::StepBackTarget(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
-                                                                double yaw) const {
-  Eigen::Vector3d away(p.x() - q.x(), p.y() - q.y(), 0.0);
-  if (away.norm() < 1e-6) away = -Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
-  away.normalize();
-  for (const double f : {1.0, 0.75, 0.5, 0.25}) {
-    const Eigen::Vector3d c = p + away * (f * kStepBackM);
-    if (bounds.Contains(c) && checker->StateValid(c) && (BackOffSegmentClear(p, c) || BackOffSweepClear(p, c, yaw)))
-      return c;
-  }
-  return std::nullopt;
-}
-
 std::optional<Eigen::Vector3d> SupervisorContext::TurnRoomTarget(const Eigen::Vector3d& p, double yaw_from,
                                                                 double yaw_to) const {
   const double step = grid->resolution();
@@ -316,13 +302,10 @@ void SupervisorContext::ClearTrajectory() {
   governor_t = -1;
   governor_stall_s = 0.0;
   governor_released = false;
-  governor_released_all = false;
   governor_release_segment = -1;
   knot_turn_segment = -1;
   knot_turn_hit.reset();
   look_at.reset();
-  step_back_from.reset();
-  step_back_to.reset();
   clearance_low = false;
 }
 
@@ -344,10 +327,8 @@ namespace {
 // The first point of the hull's cross-section at `q` (across the unit
 // direction `d`) in an unknown cube, searched from the path outwards; see
 // FreeDistanceAhead.
-template <typename Counts>
 std::optional<Eigen::Vector3d> SectionUnknownPoint(const mapping::VoxelGrid& grid, const Eigen::Vector3d& q,
-                                                   const Eigen::Vector3d& d, double yaw_rad, double side_margin_m,
-                                                   const Counts& counts) {
+                                                   const Eigen::Vector3d& d, double yaw_rad, double side_margin_m) {
   const Eigen::Vector2d dh = d.head<2>();
   const Eigen::Vector2d u = dh.norm() > 1e-6 ? Eigen::Vector2d(dh.normalized())
                                              : Eigen::Vector2d(std::cos(yaw_rad), std::sin(yaw_rad));
@@ -364,7 +345,7 @@ std::optional<Eigen::Vector3d> SectionUnknownPoint(const mapping::VoxelGrid& gri
     const int iw = (w % 2 == 0) ? w / 2 : -(w + 1) / 2;  // 0, -1, 1, -2, 2, ...
     for (int iz = -nz; iz <= nz; ++iz) {
       const Eigen::Vector3d p = q + side * (half_w * iw / nw) + Eigen::Vector3d(0, 0, half_z * iz / nz);
-      if (grid.StateAt(p) == mapping::CellState::kUnknown && counts(p)) return p;
+      if (grid.StateAt(p) == mapping::CellState::kUnknown) return p;
     }
   }
   return std::nullopt;
@@ -373,9 +354,7 @@ std::optional<Eigen::Vector3d> SectionUnknownPoint(const mapping::VoxelGrid& gri
 }  // namespace
 
 double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double side_margin_m,
-                                            Eigen::Vector3d* blocking, int* blocking_turn, bool in_view_only) const {
-  const auto counts = [this, in_view_only](const Eigen::Vector3d& p) { return !in_view_only || InCameraView(p); };
-  if (blocking_turn) *blocking_turn = -1;
+                                            Eigen::Vector3d* blocking) const {
   if (!traj) return std::numeric_limits<double>::infinity();
   const auto& knots = traj->Knots();
   const double skip = opt.vehicle_radius_m;
@@ -392,10 +371,9 @@ double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double s
     // A turn on the spot (not the one where the trajectory began, which the
     // plan checked): the vehicle stops before it when the turn would sweep
     // unknown space.
-    if (!in_view_only && len < 1e-3 && (b - origin).norm() >= 1e-3) {
+    if (len < 1e-3 && (b - origin).norm() >= 1e-3) {
       if (auto u = TurnSweepUnknown(*grid, b, yaw_a, yaw_b)) {
         if (blocking) *blocking = *u;
-        if (blocking_turn) *blocking_turn = seg;
         return s0;
       }
     }
@@ -407,7 +385,7 @@ double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double s
       if (s > look_m) break;
       const Eigen::Vector3d q = a + (b - a) * (static_cast<double>(k) / n);
       if ((q - origin).norm() < skip) continue;  // the hull's sphere where the trajectory began
-      if (auto u = SectionUnknownPoint(*grid, q, dir, last_ref.yaw_rad, side_margin_m, counts)) {
+      if (auto u = SectionUnknownPoint(*grid, q, dir, last_ref.yaw_rad, side_margin_m)) {
         if (blocking) *blocking = *u;
         return std::max(0.0, s - skip);
       }
@@ -416,15 +394,6 @@ double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double s
     a = b;
   }
   return std::numeric_limits<double>::infinity();
-}
-
-bool SupervisorContext::InCameraView(const Eigen::Vector3d& p) const {
-  StereoViewOptions v;
-  v.half_hfov_rad = opt.camera_half_hfov_rad;
-  v.half_vfov_rad = opt.camera_half_vfov_rad;
-  v.baseline_m = opt.stereo_baseline_m;
-  v.min_range_m = opt.stereo_min_range_m;
-  return InStereoView(State().T_W_B, p, v);
 }
 
 double SupervisorContext::SegmentMinDistance(SimTimeNs t) const {

@@ -83,14 +83,11 @@ struct SupervisorContext {
   bool in_reaction = false;
   // Speed bound of the running trajectory (StepGoverned): the time of the
   // previous tick, how long it has been held still, and whether it was let go
-  // (where, the last of the trajectory's segments it covers, and how far from
-  // there the point in unknown space that held it lay).
+  // (where, on which of the trajectory's segments, and how far from there the
+  // point in unknown space that held it lay).
   SimTimeNs governor_t = -1;
   double governor_stall_s = 0.0;
   bool governor_released = false;
-  // A let-go releases the bound for unknown space out of the camera's view
-  // only, unless this is set: for all of it.
-  bool governor_released_all = false;
   Eigen::Vector3d governor_release_p = Eigen::Vector3d::Zero();
   int governor_release_segment = -1;
   double governor_release_reach_m = 0.0;
@@ -105,14 +102,6 @@ struct SupervisorContext {
   std::optional<Eigen::Vector3d> look_at;
   std::vector<Eigen::Vector3d> looked_at;
   int descent_replans = 0;  // descents held by unknown space planned again (this macro-action)
-  // The step back (ReactionController::StepBackFromUnknown): held by unknown
-  // space in the camera's view after its look, the vehicle backs away from
-  // the point that held it (step_back_from) to step_back_to to map it from
-  // farther; step_backs counts them (this macro-action).
-  std::optional<Eigen::Vector3d> step_back_from, step_back_to;
-  int step_backs = 0;
-  // The points that held the speed bound's let-gos (this macro-action).
-  std::vector<Eigen::Vector3d> let_go_at;
   bool clearance_low = false;  // the hull's clearance is below the segment's md
 
   VehicleState State() const { return vehicle->State(); }
@@ -163,14 +152,6 @@ struct SupervisorContext {
   std::optional<Eigen::Vector3d> BackOffTarget(const Eigen::Vector3d& p, double yaw) const;
   bool BackOffSegmentClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const;
   bool BackOffSweepClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double yaw) const;
-  // Where to step back to from p, level and without turning, away from the
-  // point q (horizontally; against the heading `yaw` when q is straight above
-  // or below): the farthest of kStepBackM, 3/4, 1/2 and 1/4 of it that is in
-  // the bounds, that the planner accepts and that is reachable in a straight
-  // line (BackOffSegmentClear, or BackOffSweepClear at `yaw`). nullopt when
-  // none is. Cost: up to 4 validity queries and segment checks.
-  static constexpr double kStepBackM = 0.5;
-  std::optional<Eigen::Vector3d> StepBackTarget(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double yaw) const;
   // Where to move before a turn on the spot from yaw_from to yaw_to whose sweep
   // at p meets unknown space (TurnSweepUnknown, turn_sweep.h): the nearest
   // level point, on a lattice of a cube's step within kBackOffMaxM searched
@@ -219,21 +200,11 @@ struct SupervisorContext {
   // segment's heading (the reference's yaw on a vertical segment); the box's
   // length is covered by the sweep itself. Samples inside the hull's sphere
   // where the trajectory began (which a forward camera cannot have observed)
-  // are skipped. A turn on the spot at a knot ahead (other than one where the
-  // trajectory began) whose box sweep meets unknown space (TurnSweepUnknown)
-  // ends the free distance at that knot. `blocking`, when given, receives
-  // the first point found in an unknown cube (of the nearest section, from
-  // the path outwards, or the turn's sweep); `blocking_turn`, when given,
-  // the index of the trajectory segment of that turn, -1 when a section held.
-  // With `in_view_only`, only unknown points in the stereo view of the body's
-  // pose now count (InStereoView) and turns are not checked: the bound of a
-  // let-go flight (micro_executors.cc).
+  // are skipped. `blocking`, when given, receives the first point found in an
+  // unknown cube (of the nearest section, from the path outwards).
   // Cost: O(look_m / h * width / h * height / h) cube lookups, h half a cube.
-  double FreeDistanceAhead(SimTimeNs t, double look_m, double side_margin_m, Eigen::Vector3d* blocking = nullptr,
-                           int* blocking_turn = nullptr, bool in_view_only = false) const;
-  // Whether p lies in the stereo view of the body's pose now (InStereoView
-  // with the options' rig).
-  bool InCameraView(const Eigen::Vector3d& p) const;
+  double FreeDistanceAhead(SimTimeNs t, double look_m, double side_margin_m,
+                           Eigen::Vector3d* blocking = nullptr) const;
   // md of the running trajectory's segment now, negative when it has no constraints.
   double SegmentMinDistance(SimTimeNs t) const;
 };
