@@ -182,7 +182,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
     if (const auto hit = BlockedKnotTurn(ctx, t)) {
       if (ctx.governor_stall_s == 0.0) {
         ctx.log->Emit(t, "knot_turn_held").Add("micro", m.name).Add("unknown_at",
-            fmt::format("{:.2f},{:.2f},{:.2f}", hit->x(), hit->y(), hit->z()));
+            Xyz(*hit));
       }
       ctx.micro_t0 += SecondsToNs(dt);
       ctx.governor_stall_s += dt;
@@ -322,8 +322,8 @@ class PlanToExecutor final : public MicroExecutor {
         // heading it has), then plan from there.
         m.backed_off = true;
         ctx.log->Emit(t, "back_off")
-            .Add("from", fmt::format("{:.2f},{:.2f},{:.2f}", from.p.x(), from.p.y(), from.p.z()))
-            .Add("to", fmt::format("{:.2f},{:.2f},{:.2f}", q->x(), q->y(), q->z()))
+            .Add("from", Xyz(from.p))
+            .Add("to", Xyz(*q))
             .Add("clearance_m", ctx.map.DistanceToObstacle(from.p));
         ctx.micros.push_front(
             StraightMicro("back_off", ControlMode::kFreeFlight, *q, from.yaw_rad, ctx.opt.speed_min_mps));

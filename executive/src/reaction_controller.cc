@@ -19,8 +19,6 @@ planning::RepTimeEstimator FixedRepTime(double s) {
   return planning::RepTimeEstimator(o);
 }
 
-std::string Xyz(const Eigen::Vector3d& p) { return fmt::format("{:.2f},{:.2f},{:.2f}", p.x(), p.y(), p.z()); }
-
 // Every sample (half a cube apart) of the path at an arc length beyond the
 // vehicle radius keeps UnknownClearance() from unknown cubes.
 bool PathClearOfUnknown(const SupervisorContext& c, const Path& path) {

@@ -15,6 +15,8 @@
 
 namespace asv::executive {
 
+std::string Xyz(const Eigen::Vector3d& p) { return fmt::format("{:.2f},{:.2f},{:.2f}", p.x(), p.y(), p.z()); }
+
 namespace {
 
 PrimitiveSupervisorOptions PrimitiveOptions(const PlanSupervisorOptions& o) {
@@ -276,11 +278,10 @@ SupervisorContext::TurnRoomCheck SupervisorContext::CheckTurnRoom(SimTimeNs t, c
   if (!hit) return c;
   c.blocked = true;
   c.move_to = TurnRoomTarget(p, yaw_from, yaw_to);
-  auto xyz = [](const Eigen::Vector3d& q) { return fmt::format("{:.2f},{:.2f},{:.2f}", q.x(), q.y(), q.z()); };
   log->Emit(t, "turn_room")
-      .Add("from", xyz(p))
-      .Add("to", c.move_to ? xyz(*c.move_to) : std::string("none"))
-      .Add("unknown_at", xyz(*hit))
+      .Add("from", Xyz(p))
+      .Add("to", c.move_to ? Xyz(*c.move_to) : std::string("none"))
+      .Add("unknown_at", Xyz(*hit))
       .Add("turn_deg", WrapAngle(yaw_to - yaw_from) * 180.0 / M_PI)
       .Add("micro", micro);
   return c;

@@ -34,6 +34,8 @@ namespace asv::executive {
 
 using WallClock = std::chrono::steady_clock;
 double WallSeconds(WallClock::time_point a, WallClock::time_point b);
+// A point as the events write it: "x,y,z" in metres, two decimals.
+std::string Xyz(const Eigen::Vector3d& p);
 
 // A change of the queue's front made by a reaction: the front is popped when
 // `pop_front`, then `push_front` goes in front in its order (its first element
