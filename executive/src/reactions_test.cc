@@ -358,6 +358,50 @@ TEST(BackOff, AStartHemmedInByUnknownSpaceBacksOffWithoutEnteringIt) {
   EXPECT_LE(max_x_after_back_off, 1.3 - PlanSupervisorOptions{}.vehicle_radius_m + 1e-6);
 }
 
+// A start a few millimetres inside the planner's clearance of a column (a
+// brake that ended just inside the bound), in a map where nothing but the
+// column has been observed: every lattice back-off moves the sphere into
+// unknown cubes or the box 5 cm into them, so neither rule finds one, and
+// without more the plan from there fails. The nudge moves at most 3 cm
+// straight out (about the sweeps' tolerance), the plan from there is accepted
+// and the macro-action does not fail. A start 5 cm inside is not nudged.
+TEST(BackOff, AStartJustInsideTheClearanceAmidUnknownSpaceIsNudgedOut) {
+  const double radius = PlanSupervisorOptions{}.vehicle_radius_m;
+  const Eigen::Vector3d col_lo(1.35, 1.35, 0.05), col_hi(1.35, 1.35, 2.95);
+  mapping::VoxelGrid probe(GridOptions(true));
+  Fill(&probe, col_lo, col_hi, mapping::CellState::kObstacle);
+  // Starts whose (per-cube) distance falls short of the clearance by 2 to 15
+  // mm, and one 5 cm or more short.
+  std::optional<Eigen::Vector3d> near, deep;
+  for (double x = 0.9; x < 1.2 && !(near && deep); x += 0.005)
+    for (double y = 0.9; y < 1.2 && !(near && deep); y += 0.005) {
+      const Eigen::Vector3d p(x, y, 1.0);
+      const double deficit = radius - probe.DistanceToObstacle(p);
+      if (!near && deficit > 0.002 && deficit < 0.015) near = p;
+      if (!deep && deficit > 0.05 && deficit < 0.1) deep = p;
+    }
+  ASSERT_TRUE(near && deep);
+  for (const bool small : {true, false}) {
+    const Eigen::Vector3d start = small ? *near : *deep;
+    Flight f(true, start, start + Eigen::Vector3d(-1.0, -0.5, 0.0));
+    Fill(&f.grid, col_lo, col_hi, mapping::CellState::kObstacle);
+    f.Start();
+    double moved_at_first_plan = -1.0;
+    f.Run(SecondsToNs(5), [&](SimTimeNs) {
+      if (moved_at_first_plan < 0 && f.Count("path_planned") > 0) moved_at_first_plan = (f.p() - start).norm();
+    });
+    if (small) {
+      EXPECT_EQ(f.Count("back_off"), 1);
+      EXPECT_FALSE(f.result.has_value() && f.result->status != MacroStatus::kSucceeded) << f.result->message;
+      ASSERT_GE(moved_at_first_plan, 0.0);
+      EXPECT_LT(moved_at_first_plan, SupervisorContext::kNudgeMaxMoveM + 0.005);
+    } else {
+      EXPECT_EQ(f.Count("back_off"), 0);
+      EXPECT_LT((f.p() - start).norm(), 0.01);
+    }
+  }
+}
+
 // A goal the map holds 0.05 m inside the planner's clearance of a wall (map
 // noise beside an inspection target) is moved to the nearest valid point
 // within the goal tolerance, and the flight arrives there; a goal deeper

@@ -242,9 +242,36 @@ std::optional<Eigen::Vector3d> SupervisorContext::BackOffTarget(const Eigen::Vec
     return bounds.Contains(c) && checker->StateValid(c) && BackOffSegmentClear(p, c);
   });
   if (q || !MapKeepsUnknown()) return q;
-  return NearestOnLattice(p, n, h, [this, &p, yaw](const Eigen::Vector3d& c) {
+  q = NearestOnLattice(p, n, h, [this, &p, yaw](const Eigen::Vector3d& c) {
     return bounds.Contains(c) && checker->StateValid(c) && BackOffSweepClear(p, c, yaw);
   });
+  return q ? q : NudgeTarget(p, yaw);
+}
+
+std::optional<Eigen::Vector3d> SupervisorContext::NudgeTarget(const Eigen::Vector3d& p, double yaw) const {
+  const double deficit = checker->required_clearance() - map.DistanceToObstacle(p);
+  if (!(deficit > 0 && deficit <= kNudgeMaxM)) return std::nullopt;
+  // The shortest accepted move first (in steps of kNudgeStepM), and of those
+  // the one ending farthest from the obstacles; the 26 lattice directions in a
+  // fixed order, ties keeping the first.
+  for (double len = kNudgeStepM; len <= kNudgeMaxMoveM + 1e-12; len += kNudgeStepM) {
+    std::optional<Eigen::Vector3d> best;
+    double best_d = -std::numeric_limits<double>::infinity();
+    for (int z = -1; z <= 1; ++z)
+      for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x) {
+          if (x == 0 && y == 0 && z == 0) continue;
+          const Eigen::Vector3d c = p + Eigen::Vector3d(x, y, z).normalized() * len;
+          if (!bounds.Contains(c) || !checker->StateValid(c) || !BackOffSweepClear(p, c, yaw)) continue;
+          const double d = map.DistanceToObstacle(c);
+          if (d > best_d) {
+            best = c;
+            best_d = d;
+          }
+        }
+    if (best) return best;
+  }
+  return std::nullopt;
 }
 
 std::optional<Eigen::Vector3d> SupervisorContext::TurnRoomTarget(const Eigen::Vector3d& p, double yaw_from,

@@ -150,8 +150,25 @@ struct SupervisorContext {
   // state to which the body's box, flown straight at `yaw` without turning,
   // enters no unknown cube (TranslationSweepUnknown) and along which the
   // obstacle distance stays as above (BackOffSweepClear).
+  // Where neither finds one and the start is refused by a deficit of at most
+  // kNudgeMaxM (the planner's clearance less the obstacle distance: the size
+  // of the tracking and estimate errors, a hull a few millimetres inside the
+  // bound after a brake), the nudge (NudgeTarget).
   static constexpr double kBackOffMaxM = 0.5;
   std::optional<Eigen::Vector3d> BackOffTarget(const Eigen::Vector3d& p, double yaw) const;
+  // The nudge out of a small deficit: the shortest straight move, in steps of
+  // kNudgeStepM up to kNudgeMaxMoveM along the 26 lattice directions, to an
+  // accepted, in-bounds state whose box sweep enters no unknown cube beyond
+  // kTurnSweepToleranceM (BackOffSweepClear), ending farthest from the
+  // obstacles among those of that length; nullopt when the deficit is larger
+  // or none is accepted. (The distance field is held per cube, so the move
+  // that clears a deficit is the one into a neighbouring cube.) A move that
+  // short stays about within the tolerance the sweeps allow for position
+  // errors. Cost: at most 6 x 26 validity queries and box sweeps.
+  static constexpr double kNudgeMaxM = 0.02;
+  static constexpr double kNudgeStepM = 0.005;
+  static constexpr double kNudgeMaxMoveM = 0.03;
+  std::optional<Eigen::Vector3d> NudgeTarget(const Eigen::Vector3d& p, double yaw) const;
   bool BackOffSegmentClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const;
   bool BackOffSweepClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double yaw) const;
   // Where to move before a turn on the spot from yaw_from to yaw_to whose sweep
