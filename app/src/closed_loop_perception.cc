@@ -140,16 +140,19 @@ Result<vision::PoseEstimate> PerceptionStage::VisionWork(const vision::PoseSourc
   // placed by a pose that is a hold or a prediction, not a measurement.
   if (r.ok() && !r->degraded) {
     std::vector<Eigen::Vector3d> points = r->points_W;
+    std::vector<Eigen::Vector3d> free_ends;
     if (cloud && cloud->ok()) {
       const vision::StereoCloud& c = **cloud;
       const Transform T_W_C = r->T_W_B * m.rig.T_B_C0;
       points.reserve(points.size() + c.points_C.size());
       for (const Eigen::Vector3d& p : c.points_C) points.push_back(T_W_C * p);
+      free_ends.reserve(c.far_rays_C.size());
+      for (const Eigen::Vector3d& p : c.far_rays_C) free_ends.push_back(T_W_C * p);
       timings_.worker_cloud += c.time_ms / 1e3;
     }
-    if (!points.empty()) {
+    if (!points.empty() || !free_ends.empty()) {
       const auto i0 = Clock::now();
-      grid_->InsertPoints(points, r->camera_origin_W, r->t_ns, odometer);
+      grid_->InsertPoints(points, r->camera_origin_W, r->t_ns, odometer, free_ends);
       timings_.worker_insert += Seconds(i0, Clock::now());
     }
     if (grid_->options().initial_state == mapping::CellState::kUnknown) {

@@ -353,7 +353,7 @@ class PlanToExecutor final : public MicroExecutor {
       if (q) {
         m.made_turn_room = true;
         ctx.micros.push_front(
-            StraightMicro("back_off", ControlMode::kFreeFlight, *q, from.yaw_rad, ctx.opt.speed_min_mps));
+            StraightMicro("back_off", ControlMode::kFreeFlight, *q, from.yaw_rad, ctx.opt.speed_max_mps));
         return {MicroStatus::kReplaced, {}};
       }
     }

@@ -172,7 +172,7 @@ QueueEdit ReactionController::LookAtUnknown(SimTimeNs t) {
     from = room.move_to;
     if (from) {
       e.push_front.push_back(
-          StraightMicro("back_off", ControlMode::kFreeFlight, *from, c.last_ref.yaw_rad, c.opt.speed_min_mps));
+          StraightMicro("back_off", ControlMode::kFreeFlight, *from, c.last_ref.yaw_rad, c.opt.speed_max_mps));
     }
   }
   if (from) {

@@ -171,6 +171,48 @@ TEST(VoxelGrid, RaysEndAtACubeWithSurfaceEvidence) {
   EXPECT_EQ(w.StateAt(inside), CellState::kUnknown);
 }
 
+// Free-space ray ends (a surface too far to place): the cubes before the end
+// are observed free by the rays' rule, the end cube is left as it is, no
+// inlier is counted anywhere, and surface evidence still ends the ray.
+TEST(VoxelGrid, FreeRayEndsClearTheCubesBeforeThemAndPlaceNothing) {
+  VoxelGridOptions o = Opts();
+  o.initial_state = CellState::kUnknown;
+  const Vector3d origin(0.05, 0.05, 0.05), end(1.05, 0.05, 0.05);
+  VoxelGrid g(o);
+  const InsertStats st = g.InsertPoints({}, origin, 0, 0.0, {end});
+  EXPECT_EQ(st.counted, 0u);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(g.StateAt(Vector3d(0.05 + 0.1 * i, 0.05, 0.05)), CellState::kFree) << i;
+  EXPECT_EQ(g.StateAt(end), CellState::kUnknown);
+  EXPECT_EQ(g.InliersAt(end), 0);
+  const auto n = g.CountByState();
+  EXPECT_EQ(n[static_cast<int>(CellState::kFree)], 10u);
+  EXPECT_EQ(n[static_cast<int>(CellState::kOccupied)], 0u);
+  EXPECT_EQ(n[static_cast<int>(CellState::kObstacle)], 0u);
+
+  // A cube hit in the same call keeps its inlier; a face with evidence from
+  // an earlier call ends the ray (the cubes behind it stay unknown).
+  VoxelGrid h(o);
+  const Vector3d hit(0.55, 0.05, 0.05), behind(0.85, 0.05, 0.05);
+  h.InsertPoints({hit}, origin, 0, 0.0, {end});
+  EXPECT_EQ(h.InliersAt(hit), 1);
+  EXPECT_EQ(h.StateAt(behind), CellState::kUnknown);
+  h.InsertPoints({}, origin + Vector3d(0, 0, 0.01), 1, 0.0, {end});  // within the hovering guard
+  EXPECT_EQ(h.InliersAt(hit), 1);
+  EXPECT_EQ(h.StateAt(behind), CellState::kUnknown);
+
+  // Many ends in one cube are one ray; ends beyond max_range_m and non-finite
+  // ends are skipped.
+  o.max_range_m = 2.0;
+  VoxelGrid k(o);
+  std::vector<Vector3d> ends(50, end);
+  for (int i = 0; i < 50; ++i) ends[i].y() += 0.001 * i;
+  ends.push_back(Vector3d(3.05, 0.05, 0.05));
+  ends.push_back(Vector3d(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0));
+  k.InsertPoints({}, origin, 0, 0.0, ends);
+  EXPECT_EQ(k.CountByState()[static_cast<int>(CellState::kFree)], 10u);
+  EXPECT_EQ(k.StateAt(Vector3d(1.55, 0.05, 0.05)), CellState::kUnknown);
+}
+
 TEST(VoxelGrid, MarkTargetSetsTargetAndIgnoresTheOpticalRaysWhichDoNotBlock) {
   VoxelGridOptions o = Opts();
   o.hover_guard_m = -1;

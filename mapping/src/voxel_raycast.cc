@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <unordered_set>
 
 #include "asv/mapping/voxel_grid.h"
 #include "voxel_grid_impl.h"
@@ -209,7 +210,7 @@ void VoxelGrid::Impl::ClearRay(const Eigen::Vector3d& a, const Eigen::Vector3d& 
 }
 
 InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W, const Eigen::Vector3d& origin_W,
-                                    SimTimeNs t, double odometer_m) {
+                                    SimTimeNs t, double odometer_m, const std::vector<Eigen::Vector3d>& free_ends_W) {
   const auto t0 = std::chrono::steady_clock::now();
   Impl& m = *impl_;
   InsertStats st;
@@ -287,6 +288,25 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
   if (m.opt.ray_clearing) {
     Impl::BrickCache bricks;
     for (std::size_t k = 0; k < n_end; ++k) m.ClearRay(origin_W, points_W[m.marked_point[k]], &bricks);
+    // The free-space rays, one per end cube (the end cubes of the points
+    // are still marked: these rays do not clear them either).
+    std::unordered_set<std::uint64_t> free_end_cubes;
+    free_end_cubes.reserve(free_ends_W.size());
+    for (const Eigen::Vector3d& p : free_ends_W) {
+      Eigen::Vector3i ci;
+      if (!((p - origin_W).squaredNorm() <= range2) || !m.Index(p, &ci)) continue;
+      // Keyed relative to the origin's cube (21 bits per axis); an end more
+      // than 2^20 cubes away (beyond any useful range) is not deduplicated.
+      const Eigen::Vector3i rel = ci - origin_index;
+      constexpr int kHalf = 1 << 20;
+      if ((rel.array().abs() < kHalf).all()) {
+        const std::uint64_t key = (static_cast<std::uint64_t>(rel.x() + kHalf) << 42) |
+                                  (static_cast<std::uint64_t>(rel.y() + kHalf) << 21) |
+                                  static_cast<std::uint64_t>(rel.z() + kHalf);
+        if (!free_end_cubes.insert(key).second) continue;
+      }
+      m.ClearRay(origin_W, p, &bricks);
+    }
   }
   for (std::uint8_t* c : m.marked) c[0] &= static_cast<std::uint8_t>(~(kEndMark | kRayMark));
   if (m.opt.update_distance_field) m.UpdateDistances();

@@ -2,6 +2,7 @@
 #include "asv/vision/stereo_cloud.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <future>
 
@@ -28,6 +29,10 @@ Status StereoCloudOptions::Validate() const {
   if (grid_step_px < 1) return Status::InvalidInput("stereo cloud: grid_step_px must be >= 1");
   if (!(min_range_m > 0) || !(max_range_m > min_range_m)) {
     return Status::InvalidInput("stereo cloud: need 0 < min_range_m < max_range_m");
+  }
+  if (!(far_ray_min_factor >= 1) || !std::isfinite(far_ray_min_factor) || !(far_ray_max_depth_m >= 0) ||
+      !std::isfinite(far_ray_max_depth_m)) {
+    return Status::InvalidInput("stereo cloud: need far_ray_min_factor >= 1 and a finite far_ray_max_depth_m >= 0");
   }
   return Status::Ok();
 }
@@ -133,6 +138,7 @@ Result<StereoCloud> StereoCloudBuilder::Compute(const cv::Mat& left, const cv::M
   // s u' + (s - 1) / 2; a reduced disparity d' is s d' full pixels.
   const double half = 0.5 * (s - 1);
   const int step = d.opt.grid_step_px;
+  const double far_min = d.opt.far_ray_min_factor * d.opt.max_range_m;
   for (int v = 0; v < d.disparity.rows; ++v) {
     const std::int16_t* row = d.disparity.ptr<std::int16_t>(v);
     for (int u = 0; u < d.disparity.cols; ++u) {
@@ -147,8 +153,13 @@ Result<StereoCloud> StereoCloudBuilder::Compute(const cv::Mat& left, const cv::M
       if (v % step != 0 || u % step != 0) continue;
       const double disp = s * row[u] / 16.0;
       const double z = fb / disp;
-      if (z < d.opt.min_range_m || z > d.opt.max_range_m) continue;
       const double uf = s * u + half, vf = s * v + half;
+      if (z >= far_min && z <= d.opt.far_ray_max_depth_m) {
+        const double zc = d.opt.max_range_m;
+        out.far_rays_C.emplace_back((uf - cam.cx) * zc / cam.fx, (vf - cam.cy) * zc / cam.fy, zc);
+        continue;
+      }
+      if (z < d.opt.min_range_m || z > d.opt.max_range_m) continue;
       out.points_C.emplace_back((uf - cam.cx) * z / cam.fx, (vf - cam.cy) * z / cam.fy, z);
     }
   }

@@ -1,6 +1,7 @@
 #include "asv/vision/stereo_cloud.h"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -115,11 +116,52 @@ TEST(StereoCloud, PlaneBeyondTheRangeGivesNoPoints) {
   EXPECT_LT(cloud->points_C.size(), cloud->valid_pixels / 100u + 1);
 }
 
+// A plane past far_ray_min_factor x max_range_m gives free-space rays cut at
+// max_range_m along each sampled pixel's line of sight; one in the gap
+// between max_range_m and that gives neither rays nor points; a zero
+// far_ray_max_depth_m turns them off.
+TEST(StereoCloud, PlaneBeyondTheRangeGivesFreeRaysCutAtTheRange) {
+  const StereoRig rig = StereoRig::Default();
+  const StereoCloudOptions o;
+  cv::Mat left, right;
+  PlanePair(rig, 16, &left, &right);  // z = 5.5 m
+  auto far = StereoCloudBuilder(rig, o).Compute(left, right);
+  ASSERT_TRUE(far.ok());
+  // One sample per grid_step_px^2 reduced pixels: at least half of those the matcher found.
+  const int step2 = o.grid_step_px * o.grid_step_px;
+  EXPECT_GT(static_cast<int>(far->far_rays_C.size()), far->valid_pixels / step2 / 2);
+  for (const Eigen::Vector3d& p : far->far_rays_C) {
+    ASSERT_NEAR(p.z(), o.max_range_m, 1e-12);
+    const double u = rig.camera.fx * p.x() / p.z() + rig.camera.cx, v = rig.camera.fy * p.y() / p.z() + rig.camera.cy;
+    ASSERT_TRUE(u > -1 && u < rig.camera.width && v > -1 && v < rig.camera.height) << u << " " << v;
+  }
+  StereoCloudOptions off = o;
+  off.far_ray_max_depth_m = 0.0;
+  auto none = StereoCloudBuilder(rig, off).Compute(left, right);
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none->far_rays_C.empty());
+
+  PlanePair(rig, 26, &left, &right);  // z = 3.4 m: past the range, short of 1.2 x 3 m
+  auto gap = StereoCloudBuilder(rig, o).Compute(left, right);
+  ASSERT_TRUE(gap.ok());
+  EXPECT_GT(gap->valid_pixels, 1000);
+  EXPECT_LT(gap->far_rays_C.size() + gap->points_C.size(), gap->valid_pixels / 100u + 1);
+}
+
 TEST(StereoCloud, WrongImageSizeIsInvalidInput) {
   StereoCloudBuilder builder(StereoRig::Default(), StereoCloudOptions{});
   cv::Mat small(10, 10, CV_8UC1, cv::Scalar(0));
   auto cloud = builder.Compute(small, small);
   EXPECT_FALSE(cloud.ok());
+}
+
+TEST(StereoCloudOptions, RejectsBadFarRayBounds) {
+  StereoCloudOptions o;
+  o.far_ray_min_factor = 0.9;
+  EXPECT_FALSE(o.Validate().ok());
+  o = StereoCloudOptions{};
+  o.far_ray_max_depth_m = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(o.Validate().ok());
 }
 
 TEST(StereoCloudOptions, RejectsDisparityCountNotAMultipleOf16) {

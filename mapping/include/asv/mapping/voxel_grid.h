@@ -154,8 +154,16 @@ class VoxelGrid {
   // points_W: triangulated inliers in the world frame; origin_W: the camera centre
   // they came from; t: sim time; odometer_m: distance travelled by the vehicle so
   // far (for spatial vanishing). Non-finite points are skipped and counted.
+  //
+  // free_ends_W: ends of free-space rays, points where a ray to a surface
+  // measured farther than the caller trusts its depth was cut short
+  // (OctoMap's insertPointCloud with a maximum range): the cubes such a ray
+  // crosses before its end are observed free by the same rule as any ray's,
+  // its end cube is left as it is, and no inlier is counted. One ray per end
+  // cube; skipped as points are (non-finite, beyond max_range_m, outside the
+  // index range), and not counted in InsertStats.
   InsertStats InsertPoints(const std::vector<Eigen::Vector3d>& points_W, const Eigen::Vector3d& origin_W,
-                           SimTimeNs t, double odometer_m);
+                           SimTimeNs t, double odometer_m, const std::vector<Eigen::Vector3d>& free_ends_W = {});
   // Sets the state of the cube containing p_W (prior maps, oracle perception).
   // kObstacle raises the inlier count to the threshold; kFree / kUnknown reset it to 0.
   void SetState(const Eigen::Vector3d& p_W, CellState s);

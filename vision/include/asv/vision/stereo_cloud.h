@@ -71,12 +71,26 @@ struct StereoCloudOptions {
   // cube: at 3 m a 0.25 px disparity error is 5 cm (half a cube), at 4 m 9 cm.
   double min_range_m = 0.3;
   double max_range_m = 3.0;
+  // Free space beyond the trusted range: a sampled pixel whose depth lies in
+  // [far_ray_min_factor * max_range_m, far_ray_max_depth_m] gives a
+  // free-space ray cut short at depth max_range_m (StereoCloud::far_rays_C,
+  // for VoxelGrid::InsertPoints' free_ends_W): its surface is too far to
+  // place, but the space before it is seen to be empty. Without them, the
+  // space in front of a wall farther than max_range_m stays unknown however
+  // long the camera looks at it. The factor keeps the cut-off clear of the
+  // depth error near max_range_m: at 1.2 x 3 m a depth read 3 m too short
+  // is a disparity 2.5 reduced pixels off, a mismatch, not noise.
+  // far_ray_max_depth_m <= far_ray_min_factor * max_range_m: none.
+  double far_ray_min_factor = 1.2;
+  double far_ray_max_depth_m = 20.0;
 
   Status Validate() const;
 };
 
 struct StereoCloud {
   std::vector<Eigen::Vector3d> points_C;
+  // Free-space ray ends (see far_ray_max_depth_m), in C, at depth max_range_m.
+  std::vector<Eigen::Vector3d> far_rays_C;
   int valid_pixels = 0;  // reduced pixels with a valid disparity
   double time_ms = 0.0;
 };
