@@ -167,7 +167,7 @@ std::optional<Eigen::Vector3d> BlockedKnotTurn(SupervisorContext& ctx, SimTimeNs
   if (seg == ctx.knot_turn_segment && t - ctx.knot_turn_t < SecondsToNs(kKnotTurnCheckS)) return ctx.knot_turn_hit;
   ctx.knot_turn_segment = seg;
   ctx.knot_turn_t = t;
-  ctx.knot_turn_hit = TurnSweepUnknown(*ctx.grid, b.p, ctx.last_ref.yaw_rad, b.yaw_rad);
+  ctx.knot_turn_hit = ctx.TurnSweep(b.p, ctx.last_ref.yaw_rad, b.yaw_rad);
   return ctx.knot_turn_hit;
 }
 

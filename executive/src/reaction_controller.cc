@@ -418,7 +418,7 @@ std::optional<Waypoint> ReactionController::RetreatTarget(std::string* why) cons
     const bool go_back = (g.p - h.p).norm() <= options_.lost_retreat_m && c.bounds.Contains(g.p) &&
                          c.checker->StateValid(g.p) && c.BackOffSegmentClear(h.p, g.p);
     const Eigen::Vector3d at = go_back ? g.p : h.p;
-    if (!TurnSweepUnknown(*c.grid, at, h.yaw_rad, g.yaw_rad)) {
+    if (!c.TurnSweep(at, h.yaw_rad, g.yaw_rad)) {
       *why = "turn_back";
       return Waypoint{at, g.yaw_rad};
     }

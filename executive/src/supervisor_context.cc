@@ -291,7 +291,7 @@ std::optional<Eigen::Vector3d> SupervisorContext::TurnRoomTarget(const Eigen::Ve
   for (const auto& off : offsets) {
     const Eigen::Vector3d q = p + off;
     if (bounds.Contains(q) && checker->StateValid(q) && BackOffSegmentClear(p, q) &&
-        !TurnSweepUnknown(*grid, q, yaw_from, yaw_to))
+        !TurnSweep(q, yaw_from, yaw_to))
       return q;
   }
   return std::nullopt;
@@ -301,7 +301,7 @@ SupervisorContext::TurnRoomCheck SupervisorContext::CheckTurnRoom(SimTimeNs t, c
                                                                  double yaw_from, double yaw_to,
                                                                  const std::string& micro) const {
   TurnRoomCheck c;
-  const auto hit = TurnSweepUnknown(*grid, p, yaw_from, yaw_to);
+  const auto hit = TurnSweep(p, yaw_from, yaw_to);
   if (!hit) return c;
   c.blocked = true;
   c.move_to = TurnRoomTarget(p, yaw_from, yaw_to);
@@ -400,7 +400,7 @@ double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double s
     // plan checked): the vehicle stops before it when the turn would sweep
     // unknown space.
     if (len < 1e-3 && (b - origin).norm() >= 1e-3) {
-      if (auto u = TurnSweepUnknown(*grid, b, yaw_a, yaw_b)) {
+      if (auto u = TurnSweep(b, yaw_a, yaw_b)) {
         if (blocking) *blocking = *u;
         return s0;
       }
@@ -422,6 +422,19 @@ double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double s
     a = b;
   }
   return std::numeric_limits<double>::infinity();
+}
+
+double SupervisorContext::TurnMarginAt(const Eigen::Vector3d& p) const {
+  planning::ConstraintOptions co;
+  co.speed_min_mps = opt.speed_min_mps;
+  co.speed_max_mps = opt.speed_max_mps;
+  return planning::ConstraintFromDistance(std::max(0.0, map.DistanceToObstacle(p) - opt.vehicle_radius_m), co)
+      .min_distance_m;
+}
+
+std::optional<Eigen::Vector3d> SupervisorContext::TurnSweep(const Eigen::Vector3d& p, double yaw_from,
+                                                            double yaw_to) const {
+  return TurnSweepUnknown(*grid, p, yaw_from, yaw_to, TurnMarginAt(p));
 }
 
 double SupervisorContext::SegmentMinDistance(SimTimeNs t) const {

@@ -171,8 +171,16 @@ struct SupervisorContext {
   std::optional<Eigen::Vector3d> NudgeTarget(const Eigen::Vector3d& p, double yaw) const;
   bool BackOffSegmentClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const;
   bool BackOffSweepClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double yaw) const;
+  // The clearance a turn on the spot at p keeps from unknown space, metres:
+  // the md a segment at p gets (ComputeSegmentConstraints of a zero-length
+  // segment: the sphere's obstacle distance less the tracking error at its
+  // speed), what the turn must keep from every surface.
+  double TurnMarginAt(const Eigen::Vector3d& p) const;
+  // TurnSweepUnknown (turn_sweep.h) of a turn at p with TurnMarginAt(p): every
+  // turn on the spot of the executive is checked through this.
+  std::optional<Eigen::Vector3d> TurnSweep(const Eigen::Vector3d& p, double yaw_from, double yaw_to) const;
   // Where to move before a turn on the spot from yaw_from to yaw_to whose sweep
-  // at p meets unknown space (TurnSweepUnknown, turn_sweep.h): the nearest
+  // at p meets unknown space (TurnSweep): the nearest
   // level point, on a lattice of a cube's step within kBackOffMaxM searched
   // nearest first, that the planner accepts, that is reachable from p in a
   // straight line flown without turning (BackOffSegmentClear) and where the
@@ -182,7 +190,7 @@ struct SupervisorContext {
   std::optional<Eigen::Vector3d> TurnRoomTarget(const Eigen::Vector3d& p, double yaw_from, double yaw_to) const;
   // The check before a turn on the spot that `micro` is about to make at p
   // from yaw_from to yaw_to: blocked when its sweep meets unknown space
-  // (TurnSweepUnknown), and then where to move first (TurnRoomTarget, nullopt
+  // (TurnSweep), and then where to move first (TurnRoomTarget, nullopt
   // when there is no room); a blocked turn logs event turn_room.
   struct TurnRoomCheck {
     bool blocked = false;

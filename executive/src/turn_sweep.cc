@@ -8,24 +8,23 @@
 
 namespace asv::executive {
 
-std::optional<Eigen::Vector3d> TurnSweepUnknown(const mapping::VoxelGrid& grid, const Eigen::Vector3d& p_W,
-                                                double yaw_from, double yaw_to) {
-  const double turn = WrapAngle(yaw_to - yaw_from);
-  if (!(std::abs(turn) >= 1e-3)) return std::nullopt;
+namespace {
+
+// One outline of TurnSweepUnknown: the body's box grown by `grow` on every
+// side, swept from yaw_from by `turn`; a sample counts when `counts` (its
+// offset from p_W) holds and it lies in an unknown cube.
+template <typename Counts>
+std::optional<Eigen::Vector3d> SweepOutline(const mapping::VoxelGrid& grid, const Eigen::Vector3d& p_W,
+                                            double yaw_from, double turn, double grow, const Counts& counts) {
   const Eigen::Vector3d body = VehicleBodySize();
-  const double hx = 0.5 * body.x(), hy = 0.5 * body.y();
+  const double hx = 0.5 * body.x() + grow, hy = 0.5 * body.y() + grow;
   const double h = 0.5 * grid.resolution();
-  // Strictly inside the body's height (a cube touching only its top or bottom face is not in the way).
-  const double half_z = 0.5 * body.z() - 1e-3;
+  // Strictly inside the grown box's height (a cube touching only its top or bottom face is not in the way).
+  const double half_z = 0.5 * body.z() + grow - 1e-3;
   const int nz = std::max(1, static_cast<int>(std::ceil(half_z / h)));
   const int nx = std::max(1, static_cast<int>(std::ceil(2 * hx / h)));
   const int ny = std::max(1, static_cast<int>(std::ceil(2 * hy / h)));
   const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / 0.1)));
-  const double c0 = std::cos(yaw_from), s0 = std::sin(yaw_from);
-  auto inside_start = [&](const Eigen::Vector2d& d) {
-    const double u = c0 * d.x() + s0 * d.y(), v = -s0 * d.x() + c0 * d.y();
-    return std::abs(u) <= hx + kTurnSweepToleranceM && std::abs(v) <= hy + kTurnSweepToleranceM;
-  };
   // The outline in the body frame: the four sides, every half cube.
   auto outline = [&](int i) -> Eigen::Vector2d {
     if (i < nx) return {-hx + 2 * hx * i / nx, -hy};
@@ -43,14 +42,45 @@ std::optional<Eigen::Vector3d> TurnSweepUnknown(const mapping::VoxelGrid& grid, 
     for (int i = 0; i < n_outline; ++i) {
       const Eigen::Vector2d b = outline(i);
       const Eigen::Vector2d d(c * b.x() - s * b.y(), s * b.x() + c * b.y());
-      if (inside_start(d)) continue;
       for (int iz = -nz; iz <= nz; ++iz) {
-        const Eigen::Vector3d q(p_W.x() + d.x(), p_W.y() + d.y(), p_W.z() + half_z * iz / nz);
+        const Eigen::Vector3d off(d.x(), d.y(), half_z * iz / nz);
+        if (!counts(off)) continue;
+        const Eigen::Vector3d q = p_W + off;
         if (grid.StateAt(q) == mapping::CellState::kUnknown) return q;
       }
     }
   }
   return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Eigen::Vector3d> TurnSweepUnknown(const mapping::VoxelGrid& grid, const Eigen::Vector3d& p_W,
+                                                double yaw_from, double yaw_to, double margin_m) {
+  const double turn = WrapAngle(yaw_to - yaw_from);
+  if (!(std::abs(turn) >= 1e-3)) return std::nullopt;
+  const double m = std::isfinite(margin_m) ? std::clamp(margin_m, 0.0, kTurnSweepMarginMaxM) : 0.0;
+  const Eigen::Vector3d half = 0.5 * VehicleBodySize();
+  const double c0 = std::cos(yaw_from), s0 = std::sin(yaw_from);
+  // Distance of an offset from p_W to the body's box at yaw_from.
+  auto start_distance = [&](const Eigen::Vector3d& off) {
+    const double u = c0 * off.x() + s0 * off.y(), v = -s0 * off.x() + c0 * off.y();
+    return Eigen::Vector3d(std::max(0.0, std::abs(u) - half.x()), std::max(0.0, std::abs(v) - half.y()),
+                           std::max(0.0, std::abs(off.z()) - half.z()))
+        .norm();
+  };
+  // The hull itself: points it enters beyond the starting box.
+  if (auto q = SweepOutline(grid, p_W, yaw_from, turn, 0.0, [&](const Eigen::Vector3d& off) {
+        const double u = c0 * off.x() + s0 * off.y(), v = -s0 * off.x() + c0 * off.y();
+        return std::abs(u) > half.x() + kTurnSweepToleranceM || std::abs(v) > half.y() + kTurnSweepToleranceM;
+      }))
+    return q;
+  if (!(m > 0)) return std::nullopt;
+  // The hull grown by the margin: points the turn brings within the margin
+  // that lay farther than it from the box at the start.
+  return SweepOutline(grid, p_W, yaw_from, turn, m, [&](const Eigen::Vector3d& off) {
+    return start_distance(off) > m + kTurnSweepToleranceM;
+  });
 }
 
 std::optional<Eigen::Vector3d> TranslationSweepUnknown(const mapping::VoxelGrid& grid, const Eigen::Vector3d& p_W,

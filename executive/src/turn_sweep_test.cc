@@ -71,6 +71,29 @@ TEST(TurnSweep, IgnoresCubesTheBodyFillsOrCannotReach) {
   EXPECT_FALSE(TurnSweepUnknown(g, kCentre, 0.0, 0.0).has_value());
 }
 
+// The margin: the cube [1.4, 1.5] x [1.0, 1.1], 0.15 m beyond the box's side
+// facing 0 and 0.4 m from the centre, is beyond the corners' reach (0.354 m):
+// a 45-degree turn right does not enter it, but it brings the corner within
+// 0.06 m of it, so with a margin of 0.04 m or more (the clearance the turn
+// must keep) the cube is in the way. A cube 0.05 m beside the side, already
+// within a 0.1 m margin before a 5-degree turn that does not reach it, is not
+// made nearer; a non-finite margin counts as none.
+TEST(TurnSweep, KeepsTheMarginFromUnknownSpaceTheTurnApproaches) {
+  const auto g = FreeRoomWithUnknownCube({1.45, 1.05, 1.05});
+  const double right45 = -M_PI / 4;
+  EXPECT_FALSE(TurnSweepUnknown(g, kCentre, 0.0, right45, 0.0).has_value());
+  EXPECT_FALSE(TurnSweepUnknown(g, kCentre, 0.0, right45, 0.03).has_value());
+  for (const double m : {0.04, 0.06, 0.1, 0.5}) {
+    const auto hit = TurnSweepUnknown(g, kCentre, 0.0, right45, m);
+    ASSERT_TRUE(hit.has_value()) << m;
+    EXPECT_EQ(g.StateAt(*hit), mapping::CellState::kUnknown);
+  }
+  EXPECT_FALSE(TurnSweepUnknown(g, kCentre, 0.0, right45, std::nan("")).has_value());
+  const auto near = FreeRoomWithUnknownCube({1.35, 1.05, 1.05});
+  EXPECT_FALSE(TurnSweepUnknown(near, kCentre, 0.0, -5.0 * M_PI / 180, 0.1).has_value());
+  EXPECT_TRUE(TurnSweepUnknown(near, kCentre, 0.0, right45, 0.0).has_value());  // the corner enters it
+}
+
 // A straight move without turning: the box at (1, 1, 1) facing +x spans x in
 // [0.75, 1.25]. A cube [1.3, 1.4) ahead is entered by a move of 0.1 m forward
 // (the front face reaches 1.35), not by one of 0.02 m (within the tolerance)
