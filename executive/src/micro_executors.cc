@@ -102,12 +102,10 @@ double ClearanceSpeed(const SupervisorContext& ctx, SimTimeNs t, bool* low) {
   const double clearance = ctx.map.DistanceToObstacle(ctx.State().T_W_B.translation()) - ctx.opt.vehicle_radius_m;
   if (!(clearance < md)) return std::numeric_limits<double>::infinity();
   *low = true;
-  planning::ConstraintOptions co;
-  co.speed_min_mps = ctx.opt.speed_min_mps;
-  co.speed_max_mps = ctx.opt.speed_max_mps;
   // At least the mission's cautious speed: ms falls to 0 at the hull bound,
   // and stopping there is the brake-and-back-off reaction's job, not a stall.
-  return std::max(ctx.opt.speed_min_mps, planning::ConstraintFromDistance(std::max(0.0, clearance), co).max_speed_mps);
+  return std::max(ctx.opt.speed_min_mps,
+                  planning::ConstraintFromDistance(std::max(0.0, clearance), ctx.SegmentConstraintOptions()).max_speed_mps);
 }
 
 // Whether a look of this macro-action already faced the cube of `q` or one
@@ -265,12 +263,9 @@ class TrajectoryExecutor final : public MicroExecutor {
     for (size_t i = 0; i < m.points.size(); ++i) ctx.traj_path.push_back(Waypoint{m.points[i], m.yaws[i]});
     if (m.mode == ControlMode::kFreeFlight || m.mode == ControlMode::kApproach) {
       ctx.stats.moved = true;
-      planning::ConstraintOptions co;
-      co.speed_min_mps = ctx.opt.speed_min_mps;
-      co.speed_max_mps = ctx.opt.speed_max_mps;
       Path knots;
       for (const auto& k : ctx.traj->Knots()) knots.push_back(Waypoint{k, 0.0});
-      ctx.traj_cst = planning::ComputeSegmentConstraints(knots, *ctx.checker, co);
+      ctx.traj_cst = planning::ComputeSegmentConstraints(knots, *ctx.checker, ctx.SegmentConstraintOptions());
     }
     if (m.monitored) ctx.stats.moved = true;
     return o;

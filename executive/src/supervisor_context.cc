@@ -424,11 +424,16 @@ double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double s
   return std::numeric_limits<double>::infinity();
 }
 
-double SupervisorContext::TurnMarginAt(const Eigen::Vector3d& p) const {
+planning::ConstraintOptions SupervisorContext::SegmentConstraintOptions() const {
   planning::ConstraintOptions co;
   co.speed_min_mps = opt.speed_min_mps;
   co.speed_max_mps = opt.speed_max_mps;
-  return planning::ConstraintFromDistance(std::max(0.0, map.DistanceToObstacle(p) - opt.vehicle_radius_m), co)
+  return co;
+}
+
+double SupervisorContext::TurnMarginAt(const Eigen::Vector3d& p) const {
+  return planning::ConstraintFromDistance(std::max(0.0, map.DistanceToObstacle(p) - opt.vehicle_radius_m),
+                                          SegmentConstraintOptions())
       .min_distance_m;
 }
 

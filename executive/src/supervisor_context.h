@@ -176,6 +176,10 @@ struct SupervisorContext {
   // segment: the sphere's obstacle distance less the tracking error at its
   // speed), what the turn must keep from every surface.
   double TurnMarginAt(const Eigen::Vector3d& p) const;
+  // The segment constraints' options of this mission (its speed range, the
+  // gains' defaults): one place for the trajectories' cst, the clearance
+  // speed and the turn margin.
+  planning::ConstraintOptions SegmentConstraintOptions() const;
   // TurnSweepUnknown (turn_sweep.h) of a turn at p with TurnMarginAt(p): every
   // turn on the spot of the executive is checked through this.
   std::optional<Eigen::Vector3d> TurnSweep(const Eigen::Vector3d& p, double yaw_from, double yaw_to) const;

@@ -62,24 +62,22 @@ std::optional<Eigen::Vector3d> TurnSweepUnknown(const mapping::VoxelGrid& grid, 
   const double m = std::isfinite(margin_m) ? std::clamp(margin_m, 0.0, kTurnSweepMarginMaxM) : 0.0;
   const Eigen::Vector3d half = 0.5 * VehicleBodySize();
   const double c0 = std::cos(yaw_from), s0 = std::sin(yaw_from);
-  // Distance of an offset from p_W to the body's box at yaw_from.
-  auto start_distance = [&](const Eigen::Vector3d& off) {
+  // How far an offset from p_W lies outside the body's box at yaw_from, per axis (0 inside).
+  auto outside_start = [&](const Eigen::Vector3d& off) {
     const double u = c0 * off.x() + s0 * off.y(), v = -s0 * off.x() + c0 * off.y();
     return Eigen::Vector3d(std::max(0.0, std::abs(u) - half.x()), std::max(0.0, std::abs(v) - half.y()),
-                           std::max(0.0, std::abs(off.z()) - half.z()))
-        .norm();
+                           std::max(0.0, std::abs(off.z()) - half.z()));
   };
   // The hull itself: points it enters beyond the starting box.
   if (auto q = SweepOutline(grid, p_W, yaw_from, turn, 0.0, [&](const Eigen::Vector3d& off) {
-        const double u = c0 * off.x() + s0 * off.y(), v = -s0 * off.x() + c0 * off.y();
-        return std::abs(u) > half.x() + kTurnSweepToleranceM || std::abs(v) > half.y() + kTurnSweepToleranceM;
+        return outside_start(off).head<2>().maxCoeff() > kTurnSweepToleranceM;
       }))
     return q;
   if (!(m > 0)) return std::nullopt;
   // The hull grown by the margin: points the turn brings within the margin
   // that lay farther than it from the box at the start.
   return SweepOutline(grid, p_W, yaw_from, turn, m, [&](const Eigen::Vector3d& off) {
-    return start_distance(off) > m + kTurnSweepToleranceM;
+    return outside_start(off).norm() > m + kTurnSweepToleranceM;
   });
 }
 

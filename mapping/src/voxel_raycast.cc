@@ -295,16 +295,11 @@ InsertStats VoxelGrid::InsertPoints(const std::vector<Eigen::Vector3d>& points_W
     for (const Eigen::Vector3d& p : free_ends_W) {
       Eigen::Vector3i ci;
       if (!((p - origin_W).squaredNorm() <= range2) || !m.Index(p, &ci)) continue;
-      // Keyed relative to the origin's cube (21 bits per axis); an end more
-      // than 2^20 cubes away (beyond any useful range) is not deduplicated.
+      // Keyed relative to the origin's cube with the bricks' packing
+      // (PackKey, 21 bits per axis); an end more than 2^20 cubes away (beyond
+      // any useful range) is not deduplicated.
       const Eigen::Vector3i rel = ci - origin_index;
-      constexpr int kHalf = 1 << 20;
-      if ((rel.array().abs() < kHalf).all()) {
-        const std::uint64_t key = (static_cast<std::uint64_t>(rel.x() + kHalf) << 42) |
-                                  (static_cast<std::uint64_t>(rel.y() + kHalf) << 21) |
-                                  static_cast<std::uint64_t>(rel.z() + kHalf);
-        if (!free_end_cubes.insert(key).second) continue;
-      }
+      if ((rel.array().abs() < kBrickBias).all() && !free_end_cubes.insert(PackKey(rel)).second) continue;
       m.ClearRay(origin_W, p, &bricks);
     }
   }
