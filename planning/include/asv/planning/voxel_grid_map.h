@@ -3,8 +3,14 @@
 // unknown; free, occupied (below the inlier threshold), target, ignored -> free
 // (the grid's own rule: only obstacle cubes block). Obstacle distances are the
 // grid's centre-to-centre distances or, for sensed maps, distances to the
-// obstacle cubes' boxes (ObstacleDistance). World frame, metres.
+// obstacle cubes' boxes (ObstacleDistance). Unknown cubes the executive holds
+// as obstacles (KeepOut: space the camera faced and could not map, such as a
+// face too plain for the stereo matcher) fold as obstacles while they stay
+// unknown. World frame, metres.
 #pragma once
+
+#include <cstddef>
+#include <vector>
 
 #include "asv/core/geometry.h"
 #include "asv/mapping/voxel_grid.h"
@@ -33,21 +39,31 @@ class VoxelGridMap final : public MapQuery {
 
   Aabb Bounds() const override { return bounds_; }
   double Resolution() const override { return grid_->resolution(); }
-  double DistanceToObstacle(const Eigen::Vector3d& p) const override {
-    return distance_ == ObstacleDistance::kCubeSurfaces ? grid_->DistanceToObstacleSurface(p)
-                                                        : grid_->DistanceToObstacle(p);
-  }
+  double DistanceToObstacle(const Eigen::Vector3d& p) const override;
   double DistanceToUnknown(const Eigen::Vector3d& p) const override;
   MapCell CellAt(const Eigen::Vector3d& p) const override;
   double MaxDistance() const override { return grid_->options().max_distance_m; }
   bool SegmentClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                     double min_distance_m) const override {
     // The grid's own traversal measures cube centres; surfaces sphere-trace.
-    if (distance_ == ObstacleDistance::kCubeSurfaces) return MapQuery::SegmentClear(a, b, min_distance_m);
+    if (distance_ == ObstacleDistance::kCubeSurfaces || !kept_out_.empty()) {
+      return MapQuery::SegmentClear(a, b, min_distance_m);
+    }
     return grid_->SegmentClear(a, b, min_distance_m);
   }
-  // Re-reads whether the grid holds unknown cubes (after the grid changed).
+  // Re-reads whether the grid holds unknown cubes (after the grid changed) and
+  // drops the kept-out cubes the grid no longer holds unknown.
   void Refresh();
+  // Holds the cube of p_W as an obstacle while the grid keeps it unknown: in
+  // DistanceToObstacle (to the cube's box with kCubeSurfaces, between cube
+  // centres otherwise), SegmentClear and CellAt. A cube already kept out, or
+  // not unknown, is not added; returns whether it was. Every kept-out cube
+  // costs each DistanceToObstacle query a few flops: for a handful of cubes
+  // (the executive keeps at most a few dozen per macro-action), not a region.
+  bool KeepOut(const Eigen::Vector3d& p_W);
+  bool IsKeptOut(const Eigen::Vector3d& p_W) const;
+  std::size_t NumKeptOut() const { return kept_out_.size(); }
+  void ClearKeptOut() { kept_out_.clear(); }
 
  private:
   const mapping::VoxelGrid* grid_;
@@ -55,6 +71,7 @@ class VoxelGridMap final : public MapQuery {
   double unknown_look_m_;
   ObstacleDistance distance_;
   bool may_have_unknown_ = true;
+  std::vector<Eigen::Vector3i> kept_out_;  // cube indices
 };
 
 }  // namespace asv::planning
