@@ -58,14 +58,31 @@ class HoldExecutor final : public MicroExecutor {
 //  - held still by unknown space for kLookAfterS, the governor asks for a
 //    look (ctx.look_at: the reaction controller turns the camera there and
 //    plans again), at most kMaxLooks per macro-action and not twice at the
-//    same cube (LookedAt); past those, held still
-//    for kGovernorStallS the bound lets go (event unknown_stall): the camera
-//    cannot see there (a climb, mostly; or a surface too plain to map). The
-//    let-go is for the space that held it: once the reference has moved
-//    farther than that point plus the vehicle radius from where it was let
-//    go, at the next knot (on another segment of the trajectory) the bound
-//    holds again (event unknown_bound_rearmed). A
-//    descent steeper than the camera sees (pitch < -camera_half_vfov_rad) is
+//    same cube (NearAny of the looks); past those, held still
+//    for kGovernorStallS:
+//    - before unknown space the camera has had in its view (in 3 of the last
+//      45 frames, SeenInRecentViews: a surface too plain for the stereo
+//      matcher, which no look maps), the bound does not let go: the unknown
+//      cubes there are kept out as obstacles and the flight is planned
+//      around them (ctx.keep_out_at, ReactionController::KeepOutUnknown;
+//      event unknown_keep_out), kMaxKeepOuts times per macro-action;
+//    - before unknown space beside the body at close range, which the
+//      camera's 50 degrees never cover (nearer than about 0.6 m), where a
+//      straight step back of at most 0.75 m brings the point into the view,
+//      the vehicle steps back, maps it and plans again (ctx.step_back_to,
+//      ReactionController::StepBackToSee; event unknown_step_back),
+//      kMaxStepBacks times per macro-action and once per cube; held there
+//      again while it stays unknown, it is kept out as above;
+//    - otherwise the bound lets go (event unknown_stall): the camera cannot
+//      see there (above a climb, behind a turn). The let-go releases unknown
+//      space the camera has not seen only: the bound still holds before
+//      unknown space it has (FreeDistanceAhead's seen_only), unless the
+//      keep-outs ran out (then it releases all of it). The let-go is for
+//      the space that held it: once the reference has moved farther than
+//      that point plus the vehicle radius from where it was let go, at the
+//      next knot (on another segment of the trajectory) the bound holds
+//      again (event unknown_bound_rearmed).
+//    A descent steeper than the camera sees (pitch < -camera_half_vfov_rad) is
 //    not let go: it would lower the body onto what nobody has seen. Held
 //    there, the vehicle looks and plans again instead, and a let-go bound
 //    resumes when the trajectory starts such a descent (event
@@ -76,7 +93,8 @@ class HoldExecutor final : public MicroExecutor {
 //    no room for it) is held while the box's sweep from the reference's
 //    heading to the knot's meets unknown space (TurnSweepUnknown, checked
 //    every kKnotTurnCheckS), with the same ladder of looks and let-go as a
-//    speed bound held at zero (event knot_turn_held on entry). The bound
+//    speed bound held at zero (event knot_turn_held on entry), after a
+//    let-go too when the turn lies on a later segment than the let-go's. The bound
 //    alone stops the vehicle at such a knot (FreeDistanceAhead), but the
 //    turn itself moves no distance for it to hold;
 //  - the clearance reaction's slow-down: while the hull's clearance on the map
@@ -91,6 +109,8 @@ constexpr double kGovernorStallS = 1.5;
 constexpr double kLookAfterS = 1.0;
 constexpr int kMaxLooks = 6;
 constexpr int kMaxDescentReplans = 2;
+constexpr int kMaxKeepOuts = 4;
+constexpr int kMaxStepBacks = 4;
 constexpr double kUnknownSideMinM = 0.05;
 constexpr double kUnknownSideMaxM = 0.30;
 constexpr double kKnotTurnCheckS = 0.1;
@@ -108,11 +128,12 @@ double ClearanceSpeed(const SupervisorContext& ctx, SimTimeNs t, bool* low) {
                   planning::ConstraintFromDistance(std::max(0.0, clearance), ctx.SegmentConstraintOptions()).max_speed_mps);
 }
 
-// Whether a look of this macro-action already faced the cube of `q` or one
-// beside it: looking again from where the vehicle stands would not map it.
-bool LookedAt(const SupervisorContext& ctx, const Eigen::Vector3d& q) {
+// Whether one of `points` (a look's or a step back's of this macro-action)
+// lies in the cube of `q` or one beside it: doing it again from where the
+// vehicle stands would not map it.
+bool NearAny(const SupervisorContext& ctx, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& q) {
   const double near = 1.5 * ctx.grid->resolution();
-  for (const auto& p : ctx.looked_at)
+  for (const auto& p : points)
     if ((p - q).norm() < near) return true;
   return false;
 }
@@ -131,11 +152,13 @@ double ReferencePitch(const SupervisorContext& ctx, SimTimeNs t) {
 }
 
 // The reaction to a flight held still by unknown space at `blocking` for
-// ctx.governor_stall_s: a look there, a descent planned again, or the let-go.
-void HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& blocking) {
+// ctx.governor_stall_s: a look there, a descent planned again, a keep-out, a
+// step back or the let-go (`turn`: the hold is of a turn on the spot, which a
+// step back does not show the camera). Returns whether it let go now.
+bool HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& blocking, bool turn) {
   const MicroSpec& m = ctx.micros.front();
   if (ctx.governor_stall_s >= kLookAfterS && static_cast<int>(ctx.looked_at.size()) < kMaxLooks && m.has_goal &&
-      !LookedAt(ctx, blocking)) {
+      !NearAny(ctx, ctx.looked_at, blocking)) {
     ctx.look_at = blocking;
   } else if (ctx.governor_stall_s >= kGovernorStallS && m.has_goal && ctx.descent_replans < kMaxDescentReplans &&
              ReferencePitch(ctx, t) < -ctx.opt.camera_half_vfov_rad) {
@@ -144,13 +167,35 @@ void HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& b
     // and plan again, where the planner's descent rule knows those cubes.
     ++ctx.descent_replans;
     ctx.look_at = blocking;
+  } else if (ctx.governor_stall_s >= kGovernorStallS && m.has_goal && ctx.keep_outs < kMaxKeepOuts &&
+             (ctx.SeenInRecentViews(blocking) || NearAny(ctx, ctx.stepped_back_for, blocking)) &&
+             !ctx.KeepOutCandidates(blocking, m.goal.p).empty()) {
+    // Seen (on the way, or from a step back) and still unknown: a surface
+    // the stereo cannot match. Plan around it.
+    ++ctx.keep_outs;
+    ctx.keep_out_at = blocking;
+  } else if (ctx.governor_stall_s >= kGovernorStallS && m.has_goal && !turn &&
+             static_cast<int>(ctx.stepped_back_for.size()) < kMaxStepBacks &&
+             !NearAny(ctx, ctx.stepped_back_for, blocking) &&
+             (ctx.step_back_to = ctx.StepBackTarget(ctx.last_ref.p_W, ctx.last_ref.yaw_rad, blocking))) {
+    // Beside the body at close range, where the camera never looks: step
+    // back until it is in view, map it, and plan again.
+    ctx.stepped_back_for.push_back(blocking);
   } else if (ctx.governor_stall_s >= kGovernorStallS) {
+    const bool seen = ctx.SeenInRecentViews(blocking);
+    ctx.governor_released_all = ctx.governor_released_all || seen;
     ctx.governor_released = true;
     ctx.governor_release_p = ctx.last_ref.p_W;
     ctx.governor_release_segment = ctx.TrajectorySegment(t);
     ctx.governor_release_reach_m = (blocking - ctx.last_ref.p_W).norm() + ctx.opt.vehicle_radius_m;
-    ctx.log->Emit(t, "unknown_stall").Add("micro", m.name).Add("held_s", ctx.governor_stall_s);
+    ctx.log->Emit(t, "unknown_stall")
+        .Add("micro", m.name)
+        .Add("held_s", ctx.governor_stall_s)
+        .Add("unknown_at", Xyz(blocking))
+        .Add("seen", seen);
+    return true;
   }
+  return false;
 }
 
 // The point in unknown space that the turn on the spot the trajectory flies
@@ -176,7 +221,9 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   ctx.governor_t = t;
   if (!m.monitored || !ctx.MapKeepsUnknown() || prev < 0 || t <= prev) return 1.0;
   const double dt = NsToSeconds(t - prev);
-  if (!ctx.governor_released) {
+  // A let-go covers the segment it was made on: a turn on the spot on a later
+  // one sweeps other space and is held as before.
+  if (!ctx.governor_released || ctx.TrajectorySegment(t) != ctx.governor_release_segment) {
     if (const auto hit = BlockedKnotTurn(ctx, t)) {
       if (ctx.governor_stall_s == 0.0) {
         ctx.log->Emit(t, "knot_turn_held").Add("micro", m.name).Add("unknown_at",
@@ -184,7 +231,9 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
       }
       ctx.micro_t0 += SecondsToNs(dt);
       ctx.governor_stall_s += dt;
-      HeldByUnknown(ctx, t, *hit);
+      // A turn let go is on the segment the hold found it on (the clock the
+      // hold has just set back may read the one before).
+      if (HeldByUnknown(ctx, t, *hit, true)) ctx.governor_release_segment = ctx.knot_turn_segment;
       return 0.0;
     }
   }
@@ -198,6 +247,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
     // point, at the next knot, the trajectory flies elsewhere (or turns
     // there) and the bound holds again.
     ctx.governor_released = false;
+    ctx.governor_released_all = false;
     ctx.governor_stall_s = 0.0;
     ctx.log->Emit(t, "unknown_bound_rearmed")
         .Add("micro", m.name)
@@ -206,15 +256,17 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   if (ctx.governor_released && ctx.descent_replans < kMaxDescentReplans &&
       ReferencePitch(ctx, t) < -ctx.opt.camera_half_vfov_rad) {
     ctx.governor_released = false;
+    ctx.governor_released_all = false;
     ctx.governor_stall_s = 0.0;
     ctx.log->Emit(t, "unknown_bound_resumed")
         .Add("micro", m.name)
         .Add("moved_m", (ctx.last_ref.p_W - ctx.governor_release_p).norm());
   }
-  if (!ctx.governor_released) {
+  if (!ctx.governor_released_all) {
+    // After a let-go, unknown space the camera has seen still bounds.
     const double look = ctx.opt.vehicle_radius_m + v * v / (2 * a) + ctx.grid->resolution();
     const double side = std::clamp(ctx.SegmentMinDistance(t), kUnknownSideMinM, kUnknownSideMaxM);
-    v_free = std::sqrt(2 * a * std::max(0.0, ctx.FreeDistanceAhead(t, look, side, &blocking)));
+    v_free = std::sqrt(2 * a * std::max(0.0, ctx.FreeDistanceAhead(t, look, side, &blocking, ctx.governor_released)));
   }
   bool low = false;
   const double v_clear = ClearanceSpeed(ctx, t, &low);
@@ -231,7 +283,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const double rate = v_allow / v;
   ctx.micro_t0 += SecondsToNs(dt * (1.0 - rate));
   ctx.governor_stall_s = (rate < 1e-3 && v_free <= v_clear) ? ctx.governor_stall_s + dt : 0.0;
-  HeldByUnknown(ctx, t, blocking);
+  HeldByUnknown(ctx, t, blocking, false);
   return rate;
 }
 

@@ -61,6 +61,10 @@ Status PlanSupervisorOptions::Validate() const {
     return Status::InvalidInput("unknown_max_descent_rad must be in (0, pi/2]");
   if (!(camera_half_vfov_rad > 0 && camera_half_vfov_rad <= 1.5707963267948966))
     return Status::InvalidInput("camera_half_vfov_rad must be in (0, pi/2]");
+  if (!(camera_half_hfov_rad > 0 && camera_half_hfov_rad < 1.5707963267948966) || !(stereo_baseline_m >= 0) ||
+      !(stereo_min_range_m > 0) || !(stereo_max_range_m > stereo_min_range_m))
+    return Status::InvalidInput(
+        "camera_half_hfov_rad must be in (0, pi/2), the stereo baseline >= 0 and its range 0 < min < max");
   return Status::Ok();
 }
 
@@ -161,6 +165,14 @@ struct PlanSupervisor::Impl {
         Apply(t, reactions.LookAtUnknown(t));
         return std::nullopt;
       }
+      if (o.status == MicroStatus::kRunning && ctx.keep_out_at) {
+        Apply(t, reactions.KeepOutUnknown(t));
+        return std::nullopt;
+      }
+      if (o.status == MicroStatus::kRunning && ctx.step_back_to) {
+        Apply(t, reactions.StepBackToSee(t));
+        return std::nullopt;
+      }
       if (o.status == MicroStatus::kRunning) return std::nullopt;
       if (o.status == MicroStatus::kFailed) {
         Finish(false, o.message);
@@ -228,6 +240,9 @@ void PlanSupervisor::Start(SimTimeNs /*t*/, const MacroAction& action) {
   d.ctx.micro_started = false;
   d.ctx.looked_at.clear();
   d.ctx.descent_replans = 0;
+  d.ctx.keep_outs = 0;
+  d.ctx.stepped_back_for.clear();
+  d.ctx.map.ClearKeptOut();
   d.pending_result.reset();
   for (auto& m : ExpandMacro(action, d.ctx.Pose(), d.ctx.bounds, ExpansionFrom(d.ctx.opt))) d.ctx.micros.push_back(m);
 }
@@ -272,6 +287,7 @@ void PlanSupervisor::SetSpeedLimits(double vmin, double vmax) {
 
 void PlanSupervisor::OnMapUpdated(SimTimeNs t) {
   Impl& d = *impl_;
+  if (!d.reactions.pose_hold()) d.ctx.NoteView();
   if (d.teleop || d.reactions.pose_hold() || !d.action) return;
   if (auto e = d.reactions.OnMapUpdated(t)) d.Apply(t, std::move(*e));
 }

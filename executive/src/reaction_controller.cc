@@ -183,6 +183,49 @@ QueueEdit ReactionController::LookAtUnknown(SimTimeNs t) {
   return e;
 }
 
+QueueEdit ReactionController::KeepOutUnknown(SimTimeNs t) {
+  SupervisorContext& c = *ctx_;
+  const Eigen::Vector3d q = *c.keep_out_at;
+  c.keep_out_at.reset();
+  const MicroSpec& m = c.micros.front();
+  std::int64_t added = 0;
+  for (const Eigen::Vector3d& p : c.KeepOutCandidates(q, m.goal.p)) added += c.map.KeepOut(p) ? 1 : 0;
+  ++c.stats.nr;
+  c.stats.replan_points.push_back(c.last_ref.p_W);
+  c.log->Emit(t, "unknown_keep_out")
+      .Add("at", Xyz(q))
+      .Add("micro", m.name)
+      .Add("cubes", added)
+      .Add("kept_out", static_cast<std::int64_t>(c.map.NumKeptOut()))
+      .Add("reaction", std::string("replan"));
+  QueueEdit e;
+  e.pop_front = true;
+  if (!c.FrontIsEscapeBeforePlan()) e.push_front.push_back(PlanToMicro(m.goal, m.cautious));
+  return e;
+}
+
+QueueEdit ReactionController::StepBackToSee(SimTimeNs t) {
+  SupervisorContext& c = *ctx_;
+  const Eigen::Vector3d to = *c.step_back_to;
+  c.step_back_to.reset();
+  ++c.stats.nr;
+  const MicroSpec& m = c.micros.front();
+  c.stats.replan_points.push_back(c.last_ref.p_W);
+  c.log->Emit(t, "unknown_step_back")
+      .Add("at", Xyz(c.stepped_back_for.back()))
+      .Add("to", Xyz(to))
+      .Add("micro", m.name)
+      .Add("step_back", static_cast<std::int64_t>(c.stepped_back_for.size()))
+      .Add("reaction", std::string("step_back"));
+  QueueEdit e;
+  e.pop_front = true;
+  e.push_front.push_back(StraightMicro("step_back", ControlMode::kFreeFlight, to, c.last_ref.yaw_rad,
+                                       c.opt.speed_max_mps));
+  e.push_front.push_back(HoldMicro("look_dwell", ControlMode::kHover, options_.look_dwell_s));
+  if (!c.FrontIsEscapeBeforePlan()) e.push_front.push_back(PlanToMicro(m.goal, m.cautious));
+  return e;
+}
+
 std::optional<QueueEdit> ReactionController::CheckHullClearance(SimTimeNs t) {
   SupervisorContext& c = *ctx_;
   if (!c.MapKeepsUnknown()) return std::nullopt;

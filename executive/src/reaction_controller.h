@@ -87,6 +87,30 @@ class ReactionController {
   // ctx.look_at is set and a monitored trajectory to a goal is the front.
   QueueEdit LookAtUnknown(SimTimeNs t);
 
+  // The keep-out: the speed governor held a monitored flight still, past its
+  // look, before unknown space the camera has seen or stepped back to see
+  // (ctx.keep_out_at, see micro_executors.cc): a surface the stereo matcher
+  // cannot match (a plain face), which a let-go would fly into. The unknown cubes there
+  // (SupervisorContext::KeepOutCandidates) are held as obstacles by the
+  // planner's map (planning::VoxelGridMap::KeepOut) until the grid observes
+  // them or the macro-action ends, and the flight is planned again from rest
+  // (backing off them first where they lie within the planner's clearance;
+  // an interrupted escape is dropped: its plan to the goal follows). Event
+  // unknown_keep_out with the cubes added. Precondition: ctx.keep_out_at is
+  // set and a monitored trajectory to a goal is the front.
+  QueueEdit KeepOutUnknown(SimTimeNs t);
+
+  // The step back: the speed governor held a monitored flight still, past
+  // its look, before unknown space beside the body that a step straight back
+  // brings into the camera's view (ctx.step_back_to, see micro_executors.cc).
+  // The vehicle flies there level and without turning (through observed-free
+  // space only, StepBackTarget) at the mission's speed, hovers for
+  // look_dwell_s while the map takes the frames in, and
+  // plans to the goal again (an interrupted escape is dropped: its plan to
+  // the goal follows). Event unknown_step_back. Precondition:
+  // ctx.step_back_to is set and a monitored trajectory to a goal is the front.
+  QueueEdit StepBackToSee(SimTimeNs t);
+
   // Degraded pose: brake (when moving), then hover where the vehicle stopped;
   // the front micro-action stays suspended. Flights in free-flight or approach
   // mode are suspended; contact primitives, docked, sliding, landed and

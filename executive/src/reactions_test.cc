@@ -16,96 +16,15 @@
 #include "asv/executive/plan_supervisor.h"
 #include "asv/mapping/voxel_grid.h"
 #include "reaction_controller.h"
+#include "reactions_test_fixture.h"
 
 namespace asv::executive {
 namespace {
 
-class IdealVehicle final : public VehicleInterface {
- public:
-  explicit IdealVehicle(const Eigen::Vector3d& p) { state_.T_W_B = PoseFromYaw(p, 0.0); }
-  VehicleState State() const override { return state_; }
-  Status SetMode(ControlMode m) override {
-    state_.mode = m;
-    return Status::Ok();
-  }
-  void SendReference(const Reference& r) override {
-    // The brake stops where it is; every other mode tracks the reference.
-    if (state_.mode == ControlMode::kBrake) {
-      state_.v_W.setZero();
-      return;
-    }
-    state_.T_W_B = PoseFromYaw(r.p_W + offset, r.yaw_rad);
-    state_.v_W = r.v_W;
-  }
-  // A constant tracking error: the vehicle sits this far from its reference.
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-
- private:
-  VehicleState state_;
-};
-
-constexpr SimTimeNs kTick = 10'000'000;  // 100 Hz
-constexpr SimTimeNs kFrame = 66'666'667;  // 15 Hz perception
-
-const Aabb kBounds{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(8, 4, 3)};
-
-mapping::VoxelGridOptions GridOptions(bool keeps_unknown) {
-  mapping::VoxelGridOptions g;
-  g.max_distance_m = 2.0;
-  if (keeps_unknown) g.initial_state = mapping::CellState::kUnknown;
-  return g;
-}
-
-// Marks every cube of the box [lo, hi] with state s.
-void Fill(mapping::VoxelGrid* grid, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, mapping::CellState s) {
-  std::vector<Eigen::Vector3d> pts;
-  const double h = grid->resolution();
-  for (double x = lo.x(); x <= hi.x() + 1e-9; x += h)
-    for (double y = lo.y(); y <= hi.y() + 1e-9; y += h)
-      for (double z = lo.z(); z <= hi.z() + 1e-9; z += h) pts.emplace_back(x, y, z);
-  grid->SetStates(pts, s);
-}
-
-struct Flight {
-  Flight(bool keeps_unknown, const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
-         PlanSupervisorOptions o = {})
-      : vehicle(start), grid(GridOptions(keeps_unknown)) {
-    o.seed = 5;
-    EXPECT_TRUE(vehicle.SetMode(ControlMode::kHover).ok());
-    ps = std::make_unique<PlanSupervisor>(&grid, kBounds, &vehicle, &log, o);
-    action.id = 1;
-    action.kind = MacroKind::kMoveTo;
-    action.goal = GoalKind::kGoTo;
-    action.args.pose = Waypoint{goal, 0.0};
-  }
-  void Start() { ps->Start(t, action); }
-  // Runs until `until` (or the macro-action's end); `each_frame` at 15 Hz.
-  template <typename F>
-  void Run(SimTimeNs until, F each_frame) {
-    for (; t < until && !result; t += kTick) {
-      if (t >= next_frame) {
-        each_frame(t);
-        ps->OnMapUpdated(t);
-        next_frame += kFrame;
-      }
-      result = ps->Step(t);
-    }
-  }
-  void Run(SimTimeNs until) {
-    Run(until, [](SimTimeNs) {});
-  }
-  int Count(const std::string& type) const { return log.Count(type); }
-  Eigen::Vector3d p() const { return vehicle.State().T_W_B.translation(); }
-
-  IdealVehicle vehicle;
-  mapping::VoxelGrid grid;
-  EventLog log;
-  std::unique_ptr<PlanSupervisor> ps;
-  MacroAction action;
-  SimTimeNs t = 0;
-  SimTimeNs next_frame = 0;
-  std::optional<MacroResult> result;
-};
+using reaction_tests::Fill;
+using reaction_tests::Flight;
+using reaction_tests::GridOptions;
+using reaction_tests::kTick;
 
 // ---- Hysteresis -----------------------------------------------------------
 
@@ -183,8 +102,8 @@ TEST(UnknownSpace, SpeedBoundStopsTheVehicleBeforeUnobservedSpace) {
 // centre line is free, the hull's section is not. The vehicle stops with the
 // hull's sphere short of the strip, turns to face it (unknown_ahead, reaction
 // look, yaw to the left) and flies on once the look has mapped it. A strip
-// the look leaves unknown (a surface the camera cannot map) is looked at once,
-// not again and again: the bound then lets go (unknown_stall).
+// the look leaves unknown (a surface the camera cannot map) is not let go:
+// seen and still unknown, it is kept out and flown around (unknown_keep_out).
 TEST(UnknownSpace, UnknownBesideThePathStopsTheHullAndIsLookedAt) {
   for (const bool mapped_by_look : {true, false}) {
     Flight f(true, {1, 2, 1}, {6, 2, 1});
@@ -200,7 +119,11 @@ TEST(UnknownSpace, UnknownBesideThePathStopsTheHullAndIsLookedAt) {
     const double radius = PlanSupervisorOptions{}.vehicle_radius_m;
     EXPECT_LE(max_x_before_look, 3.0 - radius + 0.1);
     EXPECT_GT(max_x_before_look, 2.0);
-    EXPECT_EQ(f.Count("unknown_ahead"), 1);
+    if (mapped_by_look) {
+      EXPECT_EQ(f.Count("unknown_ahead"), 1);
+    } else {
+      EXPECT_GE(f.Count("unknown_ahead"), 1);
+    }
     double yaw_deg = 0.0;
     for (const auto& e : f.log.events())
       if (e.type == "unknown_ahead") yaw_deg = std::get<double>(*e.Find("yaw_deg"));
@@ -208,7 +131,8 @@ TEST(UnknownSpace, UnknownBesideThePathStopsTheHullAndIsLookedAt) {
     EXPECT_LT(yaw_deg, 90.0);
     ASSERT_TRUE(f.result.has_value());
     EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
-    EXPECT_EQ(f.Count("unknown_stall"), mapped_by_look ? 0 : 1);
+    EXPECT_EQ(f.Count("unknown_stall"), 0);
+    EXPECT_EQ(f.Count("unknown_keep_out") > 0, !mapped_by_look);
   }
 }
 
@@ -612,29 +536,32 @@ TEST(PoseLoss, BacksAwayWithoutTurningWhenThePoseStaysLost) {
 }
 
 // Two cubes on a level flight's line that no look can map (the map is never
-// updated): held still before the first, after its looks the bound lets go,
-// for the rest of the level flight's one segment (the camera faces where it
-// goes), so it is not held again before the second; within a segment a
-// let-go bound resumes only on a descent steeper than the camera sees.
-TEST(UnknownSpace, ALevelLetGoStaysLetGo) {
+// updated): the camera faces them on the way, so they are not let go (a
+// face too plain to match): each is kept out and flown around, and the
+// hull never meets either.
+TEST(UnknownSpace, CubesSeenOnALevelLineAreKeptOutNotLetGo) {
   Flight f(true, {1, 2, 1}, {7, 2, 1});
   Fill(&f.grid, {0.05, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
   for (const double x : {3.05, 5.05}) f.grid.SetState({x, 2.05, 1.05}, mapping::CellState::kUnknown);
   f.Start();
-  f.Run(SecondsToNs(150));
+  bool met = false;
+  f.Run(SecondsToNs(150), [&](SimTimeNs) {
+    for (const double x : {3.0, 5.0}) met = met || HullMeetsCube(f.vehicle.State(), {x, 2.0, 1.0}, 0.1);
+  });
   ASSERT_TRUE(f.result.has_value());
   EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
-  EXPECT_EQ(f.Count("unknown_bound_resumed"), 0);
-  EXPECT_EQ(f.Count("unknown_stall"), 1);
+  EXPECT_EQ(f.Count("unknown_stall"), 0);
+  EXPECT_GE(f.Count("unknown_keep_out"), 1);
+  EXPECT_FALSE(met);
 }
 
-// A let-go is for the space that held it, not for the rest of the flight:
+// Not flown into on a flight with a corner either:
 // around a block (up, then east at its corner knot), one cube on each leg's
-// line that no look maps. Held before the first, the bound lets go; past
-// that cube and the corner it holds again (unknown_bound_rearmed), so the
-// second is met held still as well: it is looked at (and the plan from
-// there passes beside it) instead of being flown into.
-TEST(UnknownSpace, ALetGoEndsAtTheNextKnotPastTheSpaceThatHeldIt) {
+// line that no look maps. Each is met held still and looked at (seen and
+// still unknown, kept out where the plan from the look meets it again): the
+// flight passes beside them instead of flying into them, and the bound never
+// lets go.
+TEST(UnknownSpace, UnknownCubesOnBothLegsAreNotFlownInto) {
   AroundTheBlock flight;
   Flight& f = flight.f;
   const Path& path = flight.path;
@@ -666,9 +593,8 @@ TEST(UnknownSpace, ALetGoEndsAtTheNextKnotPastTheSpaceThatHeldIt) {
   });
   ASSERT_TRUE(f.result.has_value());
   EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
-  EXPECT_EQ(f.Count("unknown_stall"), 1);  // at the first
-  EXPECT_EQ(f.Count("unknown_bound_rearmed"), 1);
-  EXPECT_EQ(f.Count("unknown_ahead"), 2);  // a look at each
+  EXPECT_EQ(f.Count("unknown_stall"), 0);
+  EXPECT_GE(f.Count("unknown_ahead"), 1);
   EXPECT_FALSE(entered_second_unheld);
 }
 

@@ -11,6 +11,7 @@
 #include "asv/core/vehicle_body.h"
 #include "asv/planning/refine_rrt.h"
 #include "asv/planning/stop_condition.h"
+#include "stereo_view.h"
 #include "turn_sweep.h"
 
 namespace asv::executive {
@@ -330,10 +331,13 @@ void SupervisorContext::ClearTrajectory() {
   governor_t = -1;
   governor_stall_s = 0.0;
   governor_released = false;
+  governor_released_all = false;
   governor_release_segment = -1;
   knot_turn_segment = -1;
   knot_turn_hit.reset();
   look_at.reset();
+  keep_out_at.reset();
+  step_back_to.reset();
   clearance_low = false;
 }
 
@@ -355,8 +359,10 @@ namespace {
 // The first point of the hull's cross-section at `q` (across the unit
 // direction `d`) in an unknown cube, searched from the path outwards; see
 // FreeDistanceAhead.
+template <typename Counts>
 std::optional<Eigen::Vector3d> SectionUnknownPoint(const mapping::VoxelGrid& grid, const Eigen::Vector3d& q,
-                                                   const Eigen::Vector3d& d, double yaw_rad, double side_margin_m) {
+                                                   const Eigen::Vector3d& d, double yaw_rad, double side_margin_m,
+                                                   const Counts& counts) {
   const Eigen::Vector2d dh = d.head<2>();
   const Eigen::Vector2d u = dh.norm() > 1e-6 ? Eigen::Vector2d(dh.normalized())
                                              : Eigen::Vector2d(std::cos(yaw_rad), std::sin(yaw_rad));
@@ -373,7 +379,7 @@ std::optional<Eigen::Vector3d> SectionUnknownPoint(const mapping::VoxelGrid& gri
     const int iw = (w % 2 == 0) ? w / 2 : -(w + 1) / 2;  // 0, -1, 1, -2, 2, ...
     for (int iz = -nz; iz <= nz; ++iz) {
       const Eigen::Vector3d p = q + side * (half_w * iw / nw) + Eigen::Vector3d(0, 0, half_z * iz / nz);
-      if (grid.StateAt(p) == mapping::CellState::kUnknown) return p;
+      if (grid.StateAt(p) == mapping::CellState::kUnknown && counts(p)) return p;
     }
   }
   return std::nullopt;
@@ -382,7 +388,8 @@ std::optional<Eigen::Vector3d> SectionUnknownPoint(const mapping::VoxelGrid& gri
 }  // namespace
 
 double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double side_margin_m,
-                                            Eigen::Vector3d* blocking) const {
+                                            Eigen::Vector3d* blocking, bool seen_only) const {
+  const auto counts = [this, seen_only](const Eigen::Vector3d& p) { return !seen_only || SeenInRecentViews(p); };
   if (!traj) return std::numeric_limits<double>::infinity();
   const auto& knots = traj->Knots();
   const double skip = opt.vehicle_radius_m;
@@ -399,7 +406,7 @@ double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double s
     // A turn on the spot (not the one where the trajectory began, which the
     // plan checked): the vehicle stops before it when the turn would sweep
     // unknown space.
-    if (len < 1e-3 && (b - origin).norm() >= 1e-3) {
+    if (!seen_only && len < 1e-3 && (b - origin).norm() >= 1e-3) {
       if (auto u = TurnSweep(b, yaw_a, yaw_b)) {
         if (blocking) *blocking = *u;
         return s0;
@@ -413,7 +420,7 @@ double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double s
       if (s > look_m) break;
       const Eigen::Vector3d q = a + (b - a) * (static_cast<double>(k) / n);
       if ((q - origin).norm() < skip) continue;  // the hull's sphere where the trajectory began
-      if (auto u = SectionUnknownPoint(*grid, q, dir, last_ref.yaw_rad, side_margin_m)) {
+      if (auto u = SectionUnknownPoint(*grid, q, dir, last_ref.yaw_rad, side_margin_m, counts)) {
         if (blocking) *blocking = *u;
         return std::max(0.0, s - skip);
       }
@@ -422,6 +429,61 @@ double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double s
     a = b;
   }
   return std::numeric_limits<double>::infinity();
+}
+
+bool SupervisorContext::InCameraViewFrom(const Transform& T_W_B, const Eigen::Vector3d& p) const {
+  StereoViewOptions v;
+  v.half_hfov_rad = opt.camera_half_hfov_rad;
+  v.half_vfov_rad = opt.camera_half_vfov_rad;
+  v.baseline_m = opt.stereo_baseline_m;
+  v.min_range_m = opt.stereo_min_range_m;
+  v.max_range_m = opt.stereo_max_range_m;
+  return InStereoView(T_W_B, p, v);
+}
+
+void SupervisorContext::NoteView() {
+  recent_views.push_back(State().T_W_B);
+  while (static_cast<int>(recent_views.size()) > kViewFrames) recent_views.pop_front();
+}
+
+bool SupervisorContext::SeenInRecentViews(const Eigen::Vector3d& p) const {
+  int n = 0;
+  for (const Transform& T : recent_views)
+    if (InCameraViewFrom(T, p) && ++n >= kSeenFrames) return true;
+  return false;
+}
+
+std::optional<Eigen::Vector3d> SupervisorContext::StepBackTarget(const Eigen::Vector3d& p, double yaw,
+                                                                const Eigen::Vector3d& q) const {
+  const Eigen::Vector3d back = -Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+  const int n = static_cast<int>(std::round(kStepBackMaxM / kStepBackStepM));
+  for (int i = 1; i <= n; ++i) {
+    const Eigen::Vector3d c = p + back * (kStepBackStepM * i);
+    if (!InCameraViewFrom(PoseFromYaw(c, yaw), q)) continue;
+    if (bounds.Contains(c) && checker->StateValid(c) && BackOffSweepClear(p, c, yaw)) return c;
+    return std::nullopt;  // farther back only crosses the same refusal
+  }
+  return std::nullopt;
+}
+
+std::vector<Eigen::Vector3d> SupervisorContext::KeepOutCandidates(const Eigen::Vector3d& q,
+                                                                  const Eigen::Vector3d& goal) const {
+  const double r = grid->resolution();
+  const double near_goal = checker->required_clearance() + r;
+  const Eigen::Vector3d c = grid->CubeCenter(grid->CubeIndex(q));
+  const int n = static_cast<int>(std::round(kKeepOutRadiusM / r));
+  std::vector<Eigen::Vector3d> out;
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j)
+      for (int k = -n; k <= n; ++k) {
+        const Eigen::Vector3d o(i, j, k);
+        if (o.norm() > n + 1e-9) continue;
+        const Eigen::Vector3d p = c + r * o;
+        if (grid->StateAt(p) != mapping::CellState::kUnknown || map.IsKeptOut(p)) continue;
+        if ((p - goal).norm() < near_goal) continue;
+        out.push_back(p);
+      }
+  return out;
 }
 
 planning::ConstraintOptions SupervisorContext::SegmentConstraintOptions() const {

@@ -90,6 +90,11 @@ struct SupervisorContext {
   SimTimeNs governor_t = -1;
   double governor_stall_s = 0.0;
   bool governor_released = false;
+  // A let-go releases the bound for unknown space the camera has not seen
+  // only (SeenInRecentViews: the space no look or step back maps from
+  // there), unless this is set: for all of it (held by seen space once no
+  // keep-out was left).
+  bool governor_released_all = false;
   Eigen::Vector3d governor_release_p = Eigen::Vector3d::Zero();
   int governor_release_segment = -1;
   double governor_release_reach_m = 0.0;
@@ -104,6 +109,20 @@ struct SupervisorContext {
   std::optional<Eigen::Vector3d> look_at;
   std::vector<Eigen::Vector3d> looked_at;
   int descent_replans = 0;  // descents held by unknown space planned again (this macro-action)
+  // The keep-out reaction (ReactionController::KeepOutUnknown): where the
+  // governor was held, past its look, by unknown space the camera has seen
+  // (or stepped back to see), and how many times the running macro-action
+  // kept such space out.
+  std::optional<Eigen::Vector3d> keep_out_at;
+  int keep_outs = 0;
+  // The step back (ReactionController::StepBackToSee): held, past its look,
+  // by unknown space out of the camera's view that a step straight back
+  // brings into it (the body's sides at close range, which the camera never
+  // faces), the vehicle steps back to step_back_to to map it and plans
+  // again; stepped_back_for holds the points it did so for (this
+  // macro-action; their count is its number of step backs).
+  std::optional<Eigen::Vector3d> step_back_to;
+  std::vector<Eigen::Vector3d> stepped_back_for;
   bool clearance_low = false;  // the hull's clearance is below the segment's md
 
   VehicleState State() const { return vehicle->State(); }
@@ -171,6 +190,16 @@ struct SupervisorContext {
   std::optional<Eigen::Vector3d> NudgeTarget(const Eigen::Vector3d& p, double yaw) const;
   bool BackOffSegmentClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q) const;
   bool BackOffSweepClear(const Eigen::Vector3d& p, const Eigen::Vector3d& q, double yaw) const;
+  // Where to step back to from p, level and against the heading `yaw`
+  // without turning, so that the point q is in the camera's view
+  // (InStereoView from there at `yaw`): the nearest of kStepBackStepM,
+  // 2 kStepBackStepM, ... up to kStepBackMaxM that is in the bounds, that the
+  // planner accepts and that the box flown straight reaches without entering
+  // unknown space (BackOffSweepClear). nullopt when none is. Cost: up to
+  // kStepBackMaxM / kStepBackStepM validity queries and sweeps.
+  static constexpr double kStepBackStepM = 0.15;
+  static constexpr double kStepBackMaxM = 0.75;
+  std::optional<Eigen::Vector3d> StepBackTarget(const Eigen::Vector3d& p, double yaw, const Eigen::Vector3d& q) const;
   // The clearance a turn on the spot at p keeps from unknown space, metres:
   // the md a segment at p gets (ComputeSegmentConstraints of a zero-length
   // segment: the sphere's obstacle distance less the tracking error at its
@@ -233,9 +262,34 @@ struct SupervisorContext {
   // where the trajectory began (which a forward camera cannot have observed)
   // are skipped. `blocking`, when given, receives the first point found in an
   // unknown cube (of the nearest section, from the path outwards).
+  // `seen_only`: only unknown points the camera has had in view
+  // (SeenInRecentViews) count, and turns on the spot are not checked (the
+  // bound after a let-go).
   // Cost: O(look_m / h * width / h * height / h) cube lookups, h half a cube.
   double FreeDistanceAhead(SimTimeNs t, double look_m, double side_margin_m,
-                           Eigen::Vector3d* blocking = nullptr) const;
+                           Eigen::Vector3d* blocking = nullptr, bool seen_only = false) const;
+  // Whether the stereo rig of a body at T_W_B can triangulate p (InStereoView
+  // with the options' rig).
+  bool InCameraViewFrom(const Transform& T_W_B, const Eigen::Vector3d& p) const;
+  // The poses of the last kViewFrames map updates with a good pose (NoteView
+  // records the vehicle's pose now), and whether p was in the camera's view
+  // from at least kSeenFrames of them: a point that is still unknown then is
+  // a surface the stereo matcher cannot match (or one hidden behind what it
+  // did map), not space the camera has not faced. Cost: O(kViewFrames).
+  static constexpr int kViewFrames = 45;  // 3 s at 15 Hz
+  static constexpr int kSeenFrames = 3;
+  std::deque<Transform> recent_views;
+  void NoteView();
+  bool SeenInRecentViews(const Eigen::Vector3d& p) const;
+  // The cubes the keep-out reaction holds out for a hold at q (a point the
+  // camera has seen, or stepped back to see, that stayed unknown): the
+  // unknown cubes whose centres lie within kKeepOutRadiusM of q's (a plain
+  // column or pipe is a few cubes across), but for those nearer the
+  // macro-action's goal than the planner's clearance plus a cube (a kept-out
+  // cube there would make the goal invalid). Empty: none. Cost: O((2 r / h)^3)
+  // cube lookups, h the cube size.
+  static constexpr double kKeepOutRadiusM = 0.2;
+  std::vector<Eigen::Vector3d> KeepOutCandidates(const Eigen::Vector3d& q, const Eigen::Vector3d& goal) const;
   // md of the running trajectory's segment now, negative when it has no constraints.
   double SegmentMinDistance(SimTimeNs t) const;
 };

@@ -120,6 +120,16 @@ struct PlanSupervisorOptions {
   // rig's 16.6 degrees): the speed bound is not let go on a descent steeper
   // than this (the camera does not see where the body goes).
   double camera_half_vfov_rad = 0.28972;
+  // The rest of the stereo rig's view (the default rig's): half the
+  // horizontal field of view, radians, the baseline and the nearest range
+  // its matching reaches and the farthest its mapping cloud places, metres.
+  // Unknown space that stays unknown after frames that had it in that view
+  // is a surface the matcher cannot match (a plain face): the speed bound is
+  // not let go for it; the flight is planned around it.
+  double camera_half_hfov_rad = 0.4363323129985824;
+  double stereo_baseline_m = 0.11;
+  double stereo_min_range_m = 0.31;
+  double stereo_max_range_m = 3.0;
   double pose_recover_dwell_s = 1.0;
   std::uint64_t seed = 1;
   Status Validate() const;
