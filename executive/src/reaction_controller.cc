@@ -145,25 +145,34 @@ std::optional<QueueEdit> ReactionController::OnMapUpdated(SimTimeNs t) {
   return BrakeThenHover(true, PlanToMicro(m.goal, m.cautious));
 }
 
+QueueEdit ReactionController::PlanAgainAfter(std::vector<MicroSpec> moves) {
+  SupervisorContext& c = *ctx_;
+  const MicroSpec& m = c.micros.front();
+  ++c.stats.nr;
+  c.stats.replan_points.push_back(c.last_ref.p_W);
+  QueueEdit e;
+  e.pop_front = true;
+  e.push_front = std::move(moves);
+  if (!c.FrontIsEscapeBeforePlan()) e.push_front.push_back(PlanToMicro(m.goal, m.cautious));
+  return e;
+}
+
 QueueEdit ReactionController::LookAtUnknown(SimTimeNs t) {
   SupervisorContext& c = *ctx_;
   const Eigen::Vector3d q = *c.look_at;
   c.look_at.reset();
   c.looked_at.push_back(q);
-  ++c.stats.nr;
   const MicroSpec& m = c.micros.front();
   const Eigen::Vector3d p = c.last_ref.p_W;
   const Eigen::Vector2d d = (q - p).head<2>();
   const double yaw = d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : c.last_ref.yaw_rad;
-  c.stats.replan_points.push_back(p);
   c.log->Emit(t, "unknown_ahead")
       .Add("at", Xyz(q))
       .Add("micro", m.name)
       .Add("yaw_deg", yaw * 180.0 / M_PI)
       .Add("look", static_cast<std::int64_t>(c.looked_at.size()))
       .Add("reaction", std::string("look"));
-  QueueEdit e;
-  e.pop_front = true;
+  std::vector<MicroSpec> moves;
   // The turn must not sweep the body's corners through unknown space: move
   // out of it first (straight, on the heading the vehicle has), or, where
   // there is no room, do not turn.
@@ -171,16 +180,15 @@ QueueEdit ReactionController::LookAtUnknown(SimTimeNs t) {
   if (const auto room = c.CheckTurnRoom(t, p, c.last_ref.yaw_rad, yaw, "look"); room.blocked) {
     from = room.move_to;
     if (from) {
-      e.push_front.push_back(
+      moves.push_back(
           StraightMicro("back_off", ControlMode::kFreeFlight, *from, c.last_ref.yaw_rad, c.opt.speed_max_mps));
     }
   }
   if (from) {
-    e.push_front.push_back(StraightMicro("look", ControlMode::kHover, *from, yaw, c.opt.speed_min_mps));
-    e.push_front.push_back(HoldMicro("look_dwell", ControlMode::kHover, options_.look_dwell_s));
+    moves.push_back(StraightMicro("look", ControlMode::kHover, *from, yaw, c.opt.speed_min_mps));
+    moves.push_back(HoldMicro("look_dwell", ControlMode::kHover, options_.look_dwell_s));
   }
-  if (!c.FrontIsEscapeBeforePlan()) e.push_front.push_back(PlanToMicro(m.goal, m.cautious));
-  return e;
+  return PlanAgainAfter(std::move(moves));
 }
 
 QueueEdit ReactionController::KeepOutUnknown(SimTimeNs t) {
@@ -190,40 +198,27 @@ QueueEdit ReactionController::KeepOutUnknown(SimTimeNs t) {
   const MicroSpec& m = c.micros.front();
   std::int64_t added = 0;
   for (const Eigen::Vector3d& p : c.KeepOutCandidates(q, m.goal.p)) added += c.map.KeepOut(p) ? 1 : 0;
-  ++c.stats.nr;
-  c.stats.replan_points.push_back(c.last_ref.p_W);
   c.log->Emit(t, "unknown_keep_out")
       .Add("at", Xyz(q))
       .Add("micro", m.name)
       .Add("cubes", added)
       .Add("kept_out", static_cast<std::int64_t>(c.map.NumKeptOut()))
       .Add("reaction", std::string("replan"));
-  QueueEdit e;
-  e.pop_front = true;
-  if (!c.FrontIsEscapeBeforePlan()) e.push_front.push_back(PlanToMicro(m.goal, m.cautious));
-  return e;
+  return PlanAgainAfter({});
 }
 
 QueueEdit ReactionController::StepBackToSee(SimTimeNs t) {
   SupervisorContext& c = *ctx_;
   const Eigen::Vector3d to = *c.step_back_to;
   c.step_back_to.reset();
-  ++c.stats.nr;
-  const MicroSpec& m = c.micros.front();
-  c.stats.replan_points.push_back(c.last_ref.p_W);
   c.log->Emit(t, "unknown_step_back")
       .Add("at", Xyz(c.stepped_back_for.back()))
       .Add("to", Xyz(to))
-      .Add("micro", m.name)
+      .Add("micro", c.micros.front().name)
       .Add("step_back", static_cast<std::int64_t>(c.stepped_back_for.size()))
       .Add("reaction", std::string("step_back"));
-  QueueEdit e;
-  e.pop_front = true;
-  e.push_front.push_back(StraightMicro("step_back", ControlMode::kFreeFlight, to, c.last_ref.yaw_rad,
-                                       c.opt.speed_max_mps));
-  e.push_front.push_back(HoldMicro("look_dwell", ControlMode::kHover, options_.look_dwell_s));
-  if (!c.FrontIsEscapeBeforePlan()) e.push_front.push_back(PlanToMicro(m.goal, m.cautious));
-  return e;
+  return PlanAgainAfter({StraightMicro("step_back", ControlMode::kFreeFlight, to, c.last_ref.yaw_rad, c.opt.speed_max_mps),
+                         HoldMicro("look_dwell", ControlMode::kHover, options_.look_dwell_s)});
 }
 
 std::optional<QueueEdit> ReactionController::CheckHullClearance(SimTimeNs t) {

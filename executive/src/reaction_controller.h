@@ -12,8 +12,9 @@
 
 #include <deque>
 #include <optional>
-#include <utility>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -143,6 +144,11 @@ class ReactionController {
  private:
   // Brake (at the vehicle), hover where it stopped, then `then` (when set).
   QueueEdit BrakeThenHover(bool pop_front, std::optional<MicroSpec> then) const;
+  // The end of the unknown-space reactions (look, keep-out, step back): a
+  // replan counted at the reference, the front dropped, `moves` flown, then
+  // the front's goal planned again from rest (unless an escape runs before
+  // its plan: its plan to the goal follows).
+  QueueEdit PlanAgainAfter(std::vector<MicroSpec> moves);
   QueueEdit DropEscape(SimTimeNs t, const std::string& why);
   std::optional<QueueEdit> TryReplan(SimTimeNs t, const PathEvent& hit, const Path& old_path, double ttc_s,
                                      double v_mean);
