@@ -59,5 +59,22 @@ TEST(VoxelGridMapKeepOut, OnlyUnknownCubesAreKeptOutAndObservedOnesDropOut) {
   EXPECT_DOUBLE_EQ(map.DistanceToObstacle({2.55, 2.05, 1.05}), 2.0);
 }
 
+TEST(VoxelGridMapKeepOut, AKeepOutTriedIsTakenBackToWhatWasKeptBefore) {
+  mapping::VoxelGrid grid(UnknownGrid());
+  VoxelGridMap map(&grid, kBounds, 0.5, ObstacleDistance::kCubeSurfaces);
+  const Eigen::Vector3d a(1.05, 1.05, 1.05), b(2.05, 2.05, 1.05), c(3.05, 2.05, 1.05);
+  ASSERT_TRUE(map.KeepOut(a));
+  const std::size_t before = map.NumKeptOut();
+  ASSERT_TRUE(map.KeepOut(b));
+  ASSERT_TRUE(map.KeepOut(c));
+  map.DropKeptOutFrom(before);
+  EXPECT_EQ(map.NumKeptOut(), 1u);
+  EXPECT_TRUE(map.IsKeptOut(a));
+  EXPECT_FALSE(map.IsKeptOut(b));
+  EXPECT_EQ(map.CellAt(c), MapCell::kUnknown);
+  map.DropKeptOutFrom(5);  // beyond the end: nothing changes
+  EXPECT_EQ(map.NumKeptOut(), 1u);
+}
+
 }  // namespace
 }  // namespace asv::planning

@@ -64,6 +64,12 @@ class VoxelGridMap final : public MapQuery {
   bool IsKeptOut(const Eigen::Vector3d& p_W) const;
   std::size_t NumKeptOut() const { return kept_out_.size(); }
   void ClearKeptOut() { kept_out_.clear(); }
+  // Drops the cubes kept out after the first n (those KeepOut added since
+  // NumKeptOut() read n; Refresh may have dropped some before them): a
+  // keep-out tried and taken back.
+  void DropKeptOutFrom(std::size_t n) {
+    if (n < kept_out_.size()) kept_out_.resize(n);
+  }
 
  private:
   const mapping::VoxelGrid* grid_;
