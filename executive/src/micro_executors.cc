@@ -52,9 +52,9 @@ class HoldExecutor final : public MicroExecutor {
 //  - stop inside observed-free space: v <= sqrt(2 a d_free), d_free the
 //    observed-free distance ahead of the hull's cross-section widened by the
 //    segment's md (FreeDistanceAhead; md at least kUnknownSideMinM and at most
-//    kUnknownSideMaxM), a the smaller of the brake deceleration and the
-//    trajectory's acceleration limit (a gentle stop: a hard one pitches the
-//    camera and costs the odometry its track);
+//    kUnknownSideMaxM; above and below up to a cube), a the smaller of the
+//    brake deceleration and the trajectory's acceleration limit (a gentle
+//    stop: a hard one pitches the camera and costs the odometry its track);
 //  - held still by unknown space for kLookAfterS, the governor asks for a
 //    look (ctx.look_at: the reaction controller turns the camera there and
 //    plans again), at most kMaxLooks per macro-action and not twice at the
@@ -65,11 +65,13 @@ class HoldExecutor final : public MicroExecutor {
 //      matcher, which no look maps), the bound does not let go: the unknown
 //      cubes there are kept out as obstacles and the flight is planned
 //      around them (ctx.keep_out_at, ReactionController::KeepOutUnknown;
-//      event unknown_keep_out), kMaxKeepOuts times per macro-action;
+//      event unknown_keep_out), kMaxKeepOuts times per macro-action, where
+//      the flight keeps a start to plan from (KeepOutLeavesRoom);
 //    - before unknown space beside the body at close range, which the
-//      camera's 50 degrees never cover (nearer than about 0.6 m), where a
-//      straight step back of at most 0.75 m brings the point into the view,
-//      the vehicle steps back, maps it and plans again (ctx.step_back_to,
+//      camera's 50 degrees never cover (nearer than about 0.6 m), held by a
+//      translation or by a turn's sweep, where a straight step back of at
+//      most 0.75 m brings the point into the view, the vehicle steps back,
+//      maps it and plans again (ctx.step_back_to,
 //      ReactionController::StepBackToSee; event unknown_step_back),
 //      kMaxStepBacks times per macro-action and once per cube; held there
 //      again while it stays unknown, it is kept out as above;
@@ -151,11 +153,18 @@ double ReferencePitch(const SupervisorContext& ctx, SimTimeNs t) {
   return 0.0;
 }
 
+// Whether the unknown cubes at q can be kept out: there are some, and the
+// flight still has a start to plan from with them held out.
+bool KeepOutPossible(SupervisorContext& ctx, const Eigen::Vector3d& q, const Eigen::Vector3d& goal) {
+  const auto cubes = ctx.KeepOutCandidates(q, goal);
+  return !cubes.empty() && ctx.KeepOutLeavesRoom(cubes, ctx.last_ref.p_W, ctx.last_ref.yaw_rad);
+}
+
 // The reaction to a flight held still by unknown space at `blocking` for
-// ctx.governor_stall_s: a look there, a descent planned again, a keep-out, a
-// step back or the let-go (`turn`: the hold is of a turn on the spot, which a
-// step back does not show the camera). Returns whether it let go now.
-bool HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& blocking, bool turn) {
+// ctx.governor_stall_s (of a translation or of a turn on the spot): a look
+// there, a descent planned again, a keep-out, a step back or the let-go.
+// Returns whether it let go now.
+bool HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& blocking) {
   const MicroSpec& m = ctx.micros.front();
   if (ctx.governor_stall_s >= kLookAfterS && static_cast<int>(ctx.looked_at.size()) < kMaxLooks && m.has_goal &&
       !NearAny(ctx, ctx.looked_at, blocking)) {
@@ -169,12 +178,12 @@ bool HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& b
     ctx.look_at = blocking;
   } else if (ctx.governor_stall_s >= kGovernorStallS && m.has_goal && ctx.keep_outs < kMaxKeepOuts &&
              (ctx.SeenInRecentViews(blocking) || NearAny(ctx, ctx.stepped_back_for, blocking)) &&
-             !ctx.KeepOutCandidates(blocking, m.goal.p).empty()) {
+             KeepOutPossible(ctx, blocking, m.goal.p)) {
     // Seen (on the way, or from a step back) and still unknown: a surface
     // the stereo cannot match. Plan around it.
     ++ctx.keep_outs;
     ctx.keep_out_at = blocking;
-  } else if (ctx.governor_stall_s >= kGovernorStallS && m.has_goal && !turn &&
+  } else if (ctx.governor_stall_s >= kGovernorStallS && m.has_goal &&
              static_cast<int>(ctx.stepped_back_for.size()) < kMaxStepBacks &&
              !NearAny(ctx, ctx.stepped_back_for, blocking) &&
              (ctx.step_back_to = ctx.StepBackTarget(ctx.last_ref.p_W, ctx.last_ref.yaw_rad, blocking))) {
@@ -233,7 +242,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
       ctx.governor_stall_s += dt;
       // A turn let go is on the segment the hold found it on (the clock the
       // hold has just set back may read the one before).
-      if (HeldByUnknown(ctx, t, *hit, true)) ctx.governor_release_segment = ctx.knot_turn_segment;
+      if (HeldByUnknown(ctx, t, *hit)) ctx.governor_release_segment = ctx.knot_turn_segment;
       return 0.0;
     }
   }
@@ -283,7 +292,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   const double rate = v_allow / v;
   ctx.micro_t0 += SecondsToNs(dt * (1.0 - rate));
   ctx.governor_stall_s = (rate < 1e-3 && v_free <= v_clear) ? ctx.governor_stall_s + dt : 0.0;
-  HeldByUnknown(ctx, t, blocking, false);
+  HeldByUnknown(ctx, t, blocking);
   return rate;
 }
 

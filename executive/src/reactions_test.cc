@@ -22,8 +22,11 @@ namespace asv::executive {
 namespace {
 
 using reaction_tests::Fill;
+using reaction_tests::FillHemmedInBesideAWall;
 using reaction_tests::Flight;
 using reaction_tests::GridOptions;
+using reaction_tests::kHemmedInGoal;
+using reaction_tests::kHemmedInStart;
 using reaction_tests::kTick;
 
 // ---- Hysteresis -----------------------------------------------------------
@@ -267,18 +270,17 @@ TEST(BackOff, DoesNotBackTowardsUnknownSpace) {
 // mapped its own space), so every way out starts in an unknown cube and the
 // sphere's rule finds no back-off. The box's own sweep does: straight away
 // from the wall, without entering an unknown cube outside the body, and the
-// flight along the wall succeeds.
+// flight along the wall succeeds (the unknown cubes are then seen from a step
+// back and kept out, which backs off from them once more: see
+// UnknownInView.ATurnsSweepNoLookCanShowIsSeenFromAStepBack).
 TEST(BackOff, AStartHemmedInByUnknownSpaceBacksOffWithoutEnteringIt) {
-  const Eigen::Vector3d start(1.0, 1.0, 1.0), goal(1.0, 3.0, 1.0);
-  Flight f(true, start, goal);
-  Fill(&f.grid, {0.05, 0.05, 0.05}, {1.25, 3.95, 2.95}, mapping::CellState::kFree);
-  Fill(&f.grid, {1.35, 0.05, 0.05}, {1.35, 3.95, 2.95}, mapping::CellState::kObstacle);
-  Fill(&f.grid, {0.85, 0.85, 0.95}, {1.15, 1.15, 1.05}, mapping::CellState::kUnknown);
+  Flight f(true, kHemmedInStart, kHemmedInGoal);
+  FillHemmedInBesideAWall(&f.grid);
   f.Start();
   const double max_x_after_back_off = MaxXFromFirstPlan(f, SecondsToNs(60));
   ASSERT_TRUE(f.result.has_value());
   EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
-  EXPECT_EQ(f.Count("back_off"), 1);
+  EXPECT_GE(f.Count("back_off"), 1);
   EXPECT_LE(max_x_after_back_off, 1.3 - PlanSupervisorOptions{}.vehicle_radius_m + 1e-6);
 }
 

@@ -64,6 +64,16 @@ inline void Fill(mapping::VoxelGrid* grid, const Eigen::Vector3d& lo, const Eige
   grid->SetStates(pts, s);
 }
 
+// A start 0.30 m from a wall (the obstacle layer at x = 1.35) whose own cubes
+// are unknown (a body that has not mapped its own space), the room on the
+// start's side of the wall observed free; the goal lies 2 m along the wall.
+inline const Eigen::Vector3d kHemmedInStart{1.0, 1.0, 1.0}, kHemmedInGoal{1.0, 3.0, 1.0};
+inline void FillHemmedInBesideAWall(mapping::VoxelGrid* grid) {
+  Fill(grid, {0.05, 0.05, 0.05}, {1.25, 3.95, 2.95}, mapping::CellState::kFree);
+  Fill(grid, {1.35, 0.05, 0.05}, {1.35, 3.95, 2.95}, mapping::CellState::kObstacle);
+  Fill(grid, {0.85, 0.85, 0.95}, {1.15, 1.15, 1.05}, mapping::CellState::kUnknown);
+}
+
 struct Flight {
   Flight(bool keeps_unknown, const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
          PlanSupervisorOptions o = {})

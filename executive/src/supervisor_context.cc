@@ -356,6 +356,12 @@ bool SupervisorContext::ClearOfUnknown(const Eigen::Vector3d& p) const {
 
 namespace {
 
+// How far above and below the body the cross-section reaches at most,
+// metres: a cube. Farther, every unobserved ceiling and floor region within
+// the margin would hold level flights (the forward camera sees 16.6 degrees
+// above and below its axis).
+constexpr double kSectionMarginUpDownMaxM = 0.1;
+
 // The first point of the hull's cross-section at `q` (across the unit
 // direction `d`) in an unknown cube, searched from the path outwards; see
 // FreeDistanceAhead.
@@ -370,9 +376,10 @@ std::optional<Eigen::Vector3d> SectionUnknownPoint(const mapping::VoxelGrid& gri
   const Eigen::Vector3d body = VehicleBodySize();
   const double h = 0.5 * grid.resolution();
   const double half_w = 0.5 * body.y() + side_margin_m;
-  // Strictly inside the body's height: a cube that only touches its top or
-  // bottom face is not in the way.
-  const double half_z = 0.5 * body.z() - 1e-3;
+  // Above and below by the margin too, up to a cube (a crate's top, a pipe
+  // overhead); strictly inside that height: a cube that only touches its top
+  // or bottom face is not in the way.
+  const double half_z = 0.5 * body.z() + std::min(side_margin_m, kSectionMarginUpDownMaxM) - 1e-3;
   const int nw = static_cast<int>(std::ceil(half_w / h));
   const int nz = std::max(1, static_cast<int>(std::ceil(half_z / h)));
   for (int w = 0; w <= 2 * nw; ++w) {
@@ -484,6 +491,15 @@ std::vector<Eigen::Vector3d> SupervisorContext::KeepOutCandidates(const Eigen::V
         out.push_back(p);
       }
   return out;
+}
+
+bool SupervisorContext::KeepOutLeavesRoom(const std::vector<Eigen::Vector3d>& cubes, const Eigen::Vector3d& p,
+                                          double yaw) {
+  const std::size_t before = map.NumKeptOut();
+  for (const Eigen::Vector3d& c : cubes) map.KeepOut(c);
+  const bool room = checker->StateValid(p) || BackOffTarget(p, yaw).has_value();
+  map.DropKeptOutFrom(before);
+  return room;
 }
 
 planning::ConstraintOptions SupervisorContext::SegmentConstraintOptions() const {

@@ -255,8 +255,9 @@ struct SupervisorContext {
   // half cube) whose hull cross-section holds an unknown cube, less the
   // vehicle radius, 0 when closer; +inf when none lies within `look_m`.
   // The cross-section at a sample is the body box's section across the
-  // direction of motion: its height (VehicleBodySize().z, strictly inside)
-  // times its width widened by `side_margin_m` on each side, turned to the
+  // direction of motion: its height (VehicleBodySize().z) widened by
+  // `side_margin_m` up to a cube above and below (strictly inside) times its
+  // width widened by `side_margin_m` on each side, turned to the
   // segment's heading (the reference's yaw on a vertical segment); the box's
   // length is covered by the sweep itself. Samples inside the hull's sphere
   // where the trajectory began (which a forward camera cannot have observed)
@@ -290,6 +291,11 @@ struct SupervisorContext {
   // cube lookups, h the cube size.
   static constexpr double kKeepOutRadiusM = 0.2;
   std::vector<Eigen::Vector3d> KeepOutCandidates(const Eigen::Vector3d& q, const Eigen::Vector3d& goal) const;
+  // Whether holding `cubes` out leaves the flight a start to plan from at p
+  // (heading yaw): p stays valid for the planner, or a back-off from it
+  // exists (BackOffTarget). The map is left as it was. Cost: one
+  // BackOffTarget with the cubes held out.
+  bool KeepOutLeavesRoom(const std::vector<Eigen::Vector3d>& cubes, const Eigen::Vector3d& p, double yaw);
   // md of the running trajectory's segment now, negative when it has no constraints.
   double SegmentMinDistance(SimTimeNs t) const;
 };

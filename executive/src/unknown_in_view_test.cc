@@ -125,6 +125,28 @@ TEST(UnknownInView, UnknownBesideTheBodyIsSeenFromAStepBack) {
   }
 }
 
+// Held by unknown space beside the body at close range, out of the view,
+// that a look cannot show (the hold is of a turn on the spot whose sweep
+// meets it, where the look's own turn would sweep it too, with no room to
+// move out first), the vehicle steps straight back until it is in view
+// (unknown_step_back) before anything else.
+TEST(UnknownInView, ATurnsSweepNoLookCanShowIsSeenFromAStepBack) {
+  // The first turn, towards the goal along the wall, sweeps the start's own
+  // unknown cubes, and so would the look's; no room to move out of them
+  // without entering unknown space.
+  Flight f(true, reaction_tests::kHemmedInStart, reaction_tests::kHemmedInGoal);
+  reaction_tests::FillHemmedInBesideAWall(&f.grid);
+  f.Start();
+  f.Run(SecondsToNs(60));
+  std::string first;
+  for (const auto& e : f.log.events())
+    if (first.empty() && (e.type == "unknown_step_back" || e.type == "unknown_keep_out" || e.type == "unknown_stall"))
+      first = e.type;
+  EXPECT_EQ(first, "unknown_step_back");
+  ASSERT_TRUE(f.result.has_value());
+  EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+}
+
 // A let-go of unknown space out of the view (a strip beside the body at the
 // start, with unknown space right behind it, so no step back shows it to the
 // camera) still holds before unknown space in the view: a cube on the line
