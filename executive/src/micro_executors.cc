@@ -96,9 +96,9 @@ class HoldExecutor final : public MicroExecutor {
 //    heading to the knot's meets unknown space (TurnSweepUnknown, checked
 //    every kKnotTurnCheckS), with the same ladder of looks and let-go as a
 //    speed bound held at zero (event knot_turn_held on entry), after a
-//    let-go too when the turn lies on a later segment than the let-go's. The bound
-//    alone stops the vehicle at such a knot (FreeDistanceAhead), but the
-//    turn itself moves no distance for it to hold;
+//    let-go too when the turn lies on a later segment than the let-go's.
+//    The bound alone stops the vehicle at such a knot (FreeDistanceAhead),
+//    but the turn itself moves no distance for it to hold;
 //  - the clearance reaction's slow-down: while the hull's clearance on the map
 //    (estimated pose) is below the segment's md, v <= ms of that clearance (the
 //    segment-constraint rule, section 1.2; at least the cautious speed),

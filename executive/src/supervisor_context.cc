@@ -438,14 +438,23 @@ double SupervisorContext::FreeDistanceAhead(SimTimeNs t, double look_m, double s
   return std::numeric_limits<double>::infinity();
 }
 
-bool SupervisorContext::InCameraViewFrom(const Transform& T_W_B, const Eigen::Vector3d& p) const {
+namespace {
+
+// The stereo rig the options describe.
+StereoViewOptions RigView(const PlanSupervisorOptions& o) {
   StereoViewOptions v;
-  v.half_hfov_rad = opt.camera_half_hfov_rad;
-  v.half_vfov_rad = opt.camera_half_vfov_rad;
-  v.baseline_m = opt.stereo_baseline_m;
-  v.min_range_m = opt.stereo_min_range_m;
-  v.max_range_m = opt.stereo_max_range_m;
-  return InStereoView(T_W_B, p, v);
+  v.half_hfov_rad = o.camera_half_hfov_rad;
+  v.half_vfov_rad = o.camera_half_vfov_rad;
+  v.baseline_m = o.stereo_baseline_m;
+  v.min_range_m = o.stereo_min_range_m;
+  v.max_range_m = o.stereo_max_range_m;
+  return v;
+}
+
+}  // namespace
+
+bool SupervisorContext::InCameraViewFrom(const Transform& T_W_B, const Eigen::Vector3d& p) const {
+  return InStereoView(T_W_B, p, RigView(opt));
 }
 
 void SupervisorContext::NoteView() {
@@ -454,9 +463,10 @@ void SupervisorContext::NoteView() {
 }
 
 bool SupervisorContext::SeenInRecentViews(const Eigen::Vector3d& p) const {
+  const StereoViewOptions v = RigView(opt);
   int n = 0;
   for (const Transform& T : recent_views)
-    if (InCameraViewFrom(T, p) && ++n >= kSeenFrames) return true;
+    if (InStereoView(T, p, v) && ++n >= kSeenFrames) return true;
   return false;
 }
 
