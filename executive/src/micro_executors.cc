@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "asv/core/pose.h"
 #include "turn_sweep.h"
 
 namespace asv::executive {
@@ -161,10 +162,13 @@ bool KeepOutPossible(SupervisorContext& ctx, const Eigen::Vector3d& q, const Eig
 }
 
 // The reaction to a flight held still by unknown space at `blocking` for
-// ctx.governor_stall_s (of a translation or of a turn on the spot): a look
-// there, a descent planned again, a keep-out, a step back or the let-go.
-// Returns whether it let go now.
-bool HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& blocking) {
+// ctx.governor_stall_s (of a translation, or of a turn on the spot when
+// `turn`): a look there, a descent planned again, a keep-out, a step back or
+// the let-go. Returns whether it let go now. The let-go's event says what
+// was held and where the point lay from the reference: its bearing from the
+// heading (degrees, left positive), its elevation (degrees, up positive)
+// and its distance (metres).
+bool HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& blocking, bool turn = false) {
   const MicroSpec& m = ctx.micros.front();
   if (ctx.governor_stall_s >= kLookAfterS && static_cast<int>(ctx.looked_at.size()) < kMaxLooks && m.has_goal &&
       !NearAny(ctx, ctx.looked_at, blocking)) {
@@ -197,11 +201,16 @@ bool HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& b
     ctx.governor_release_p = ctx.last_ref.p_W;
     ctx.governor_release_segment = ctx.TrajectorySegment(t);
     ctx.governor_release_reach_m = (blocking - ctx.last_ref.p_W).norm() + ctx.opt.vehicle_radius_m;
+    const Eigen::Vector3d d = blocking - ctx.last_ref.p_W;
     ctx.log->Emit(t, "unknown_stall")
         .Add("micro", m.name)
         .Add("held_s", ctx.governor_stall_s)
         .Add("unknown_at", Xyz(blocking))
-        .Add("seen", seen);
+        .Add("seen", seen)
+        .Add("hold", std::string(turn ? "turn" : "translation"))
+        .Add("bearing_deg", RadToDeg(WrapAngle(std::atan2(d.y(), d.x()) - ctx.last_ref.yaw_rad)))
+        .Add("elevation_deg", RadToDeg(std::atan2(d.z(), d.head<2>().norm())))
+        .Add("distance_m", d.norm());
     return true;
   }
   return false;
@@ -242,7 +251,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
       ctx.governor_stall_s += dt;
       // A turn let go is on the segment the hold found it on (the clock the
       // hold has just set back may read the one before).
-      if (HeldByUnknown(ctx, t, *hit)) ctx.governor_release_segment = ctx.knot_turn_segment;
+      if (HeldByUnknown(ctx, t, *hit, true)) ctx.governor_release_segment = ctx.knot_turn_segment;
       return 0.0;
     }
   }

@@ -7,6 +7,7 @@
 // faces, as a face too plain for the stereo matcher.
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <variant>
 
 #include <gtest/gtest.h>
@@ -26,6 +27,12 @@ using reaction_tests::Flight;
 bool Flag(const Event& e, const std::string& key) {
   const EventValue* v = e.Find(key);
   return v && std::holds_alternative<bool>(*v) && std::get<bool>(*v);
+}
+
+// A number field of the event (NaN when absent).
+double Number(const Event& e, const std::string& key) {
+  const EventValue* v = e.Find(key);
+  return v != nullptr && std::holds_alternative<double>(*v) ? std::get<double>(*v) : std::nan("");
 }
 
 int CountSeenLetGos(const Flight& f) {
@@ -162,6 +169,19 @@ TEST(UnknownInView, ALetGoOutOfViewStillHoldsBeforeUnknownSpaceInView) {
   f.Run(SecondsToNs(200), [&](SimTimeNs) { entered = entered || BodyOverlapsCube(f, cube, f.grid.resolution()); });
   EXPECT_GE(f.Count("unknown_stall") - CountSeenLetGos(f), 1) << "the strip beside the start is let go";
   EXPECT_EQ(CountSeenLetGos(f), 0);
+  // The let-go says what it let go: the translation east, held by the strip
+  // on its left (north, at the body's height, within a metre).
+  for (const auto& e : f.log.events()) {
+    if (e.type != "unknown_stall") continue;
+    const EventValue* hold = e.Find("hold");
+    ASSERT_NE(hold, nullptr);
+    EXPECT_EQ(std::get<std::string>(*hold), "translation");
+    EXPECT_GT(Number(e, "bearing_deg"), 0.0);
+    EXPECT_LT(Number(e, "bearing_deg"), 180.0);
+    EXPECT_LT(std::abs(Number(e, "elevation_deg")), 15.0);
+    EXPECT_LT(Number(e, "distance_m"), 1.0);
+    break;
+  }
   EXPECT_GE(f.Count("unknown_keep_out"), 1);
   EXPECT_FALSE(entered);
   ASSERT_TRUE(f.result.has_value());
