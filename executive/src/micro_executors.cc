@@ -200,8 +200,8 @@ bool HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& b
     ctx.governor_released = true;
     ctx.governor_release_p = ctx.last_ref.p_W;
     ctx.governor_release_segment = ctx.TrajectorySegment(t);
-    ctx.governor_release_reach_m = (blocking - ctx.last_ref.p_W).norm() + ctx.opt.vehicle_radius_m;
-    const Eigen::Vector3d d = blocking - ctx.last_ref.p_W;
+    const Eigen::Vector3d d = blocking - ctx.last_ref.p_W;  // the held point from the reference
+    ctx.governor_release_reach_m = d.norm() + ctx.opt.vehicle_radius_m;
     ctx.log->Emit(t, "unknown_stall")
         .Add("micro", m.name)
         .Add("held_s", ctx.governor_stall_s)
