@@ -6,9 +6,11 @@
 // It also checks the closed loop's VO configuration at wall-vi's scan standoff.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -65,6 +67,59 @@ TEST(ClosedLoopVision, SameSeedGivesIdenticalTrajectoriesMapAndReport) {
   EXPECT_EQ(ra, rb);
   fs::remove_all(a);
   fs::remove_all(b);
+}
+
+// Events of one type in a run's events.jsonl, as parsed objects.
+std::vector<nlohmann::json> EventsOf(const fs::path& dir, const std::string& type) {
+  std::vector<nlohmann::json> out;
+  auto text = ReadFile(dir / "events.jsonl");
+  EXPECT_TRUE(text.ok());
+  if (!text.ok()) return out;
+  std::size_t at = 0;
+  while (at < text->size()) {
+    const std::size_t end = std::min(text->find('\n', at), text->size());
+    auto e = nlohmann::json::parse(text->substr(at, end - at), nullptr, false);
+    if (!e.is_discarded() && e.value("type", "") == type) out.push_back(e);
+    at = end + 1;
+  }
+  return out;
+}
+
+// A 1 s camera blackout in flight (indoor-test1 seed 2, from 8 s): with the
+// IMU the inertial propagation carries the pose through it (position sigma
+// below VoPoseSourceOptions::max_inertial_position_sigma_m, 0.05 m), so the
+// executive does not brake for it and the estimate ends the blackout within
+// 0.05 m of the truth (the replay acceptance's bound for a 1 s gap). Without
+// the IMU the same blackout is a degraded pose: brake and hover.
+TEST(ClosedLoopVision, TheImuCarriesTheFlightThroughAShortBlackoutWithoutABrake) {
+  for (const bool imu : {true, false}) {
+    const fs::path out = TestDir(imu ? "blackout_imu" : "blackout_noimu");
+    ClosedLoopOptions o;
+    auto sc = ResolveScenario("indoor-test1");
+    ASSERT_TRUE(sc.ok());
+    o.scenario = *sc;
+    o.seed = 2;
+    o.perception = PerceptionMode::kVision;
+    o.pose = PoseMode::kVo;
+    o.imu = imu;
+    o.out_dir = out;
+    o.print = false;
+    o.faults.push_back(sim::SensorFault{sim::SensorFaultKind::kCameraBlackout, 8.0, 1.0});
+    o.max_sim_time_s = 10.0;
+    auto r = RunClosedLoop(o);
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    const auto degraded = EventsOf(out, "pose_degraded");
+    const auto ended = EventsOf(out, "fault_end");
+    ASSERT_EQ(ended.size(), 1u);
+    if (imu) {
+      EXPECT_TRUE(degraded.empty()) << degraded.front().dump();
+      EXPECT_LT(ended.front().value("est_error_m", 1.0), 0.05);
+    } else {
+      ASSERT_FALSE(degraded.empty());
+      EXPECT_GE(degraded.front().value("t", 0.0), 8.0);
+    }
+    fs::remove_all(out);
+  }
 }
 
 // wall-vi scans its brick surface (the plane x = 4.0 m) at 0.50 m on the VO

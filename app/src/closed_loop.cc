@@ -276,10 +276,7 @@ Status ClosedLoop::PerceptionTick(SimTimeNs t, const VehicleState& truth) {
     vo_ms_.push_back(e.timings.total_ms);
     pose_frames_.push_back({NsToSeconds(e.t_ns), e.stats.inliers, e.timings.total_ms});
     ++pose_status_counts_[vision::ToString(e.status)];
-    if (e.status == vision::PoseStatus::kReinitialised || e.status == vision::PoseStatus::kLost ||
-        e.status == vision::PoseStatus::kRejected) {
-      ++vo_failures_;
-    }
+    if (vision::IsVoFailure(e.status)) ++vo_failures_;
     if (e.mode != last_pose_mode_) {
       // Tracking state changes of the pose source (VO lost / relocalised), at
       // the time of the frame they belong to.
@@ -287,7 +284,9 @@ Status ClosedLoop::PerceptionTick(SimTimeNs t, const VehicleState& truth) {
       last_pose_mode_ = e.mode;
     }
     traj_est_.Add(NsToSeconds(e.t_ns), e.T_W_B);
-    ps_->SetPoseDegraded(t, e.degraded);
+    // The executive stops for a pose unfit to steer (the IMU bridges drop-outs).
+    ps_->SetPoseDegraded(t, e.degraded && !e.usable_for_control);
+    ps_->SetVisionMeasuring(!e.degraded);
   }
   FaultTick(t, &*f);
   perception_->UpdateOracleMap(truth.T_W_B.translation());

@@ -104,6 +104,10 @@ class HoldExecutor final : public MicroExecutor {
 //    (estimated pose) is below the segment's md, v <= ms of that clearance (the
 //    segment-constraint rule, section 1.2; at least the cautious speed),
 //    event clearance_low on entry.
+// The time held counts only while the camera measures the pose
+// (ctx.vision_measuring): through an odometry drop-out or a camera blackout
+// the map takes in nothing, so a hold waits for the camera instead of looking
+// or letting go blind.
 // Held still, the map takes in what the camera sees from there within a few
 // frames (kLookAfterS is 15 frames at 15 Hz, as long as a look dwells), and
 // a hovering camera adds nothing after that (the map's hovering guard): the
@@ -170,6 +174,7 @@ bool KeepOutPossible(SupervisorContext& ctx, const Eigen::Vector3d& q, const Eig
 // and its distance (metres).
 bool HeldByUnknown(SupervisorContext& ctx, SimTimeNs t, const Eigen::Vector3d& blocking, bool turn = false) {
   const MicroSpec& m = ctx.micros.front();
+  if (!ctx.vision_measuring) return false;  // nothing mapped now: wait for the camera
   if (ctx.governor_stall_s >= kLookAfterS && static_cast<int>(ctx.looked_at.size()) < kMaxLooks && m.has_goal &&
       !NearAny(ctx, ctx.looked_at, blocking)) {
     ctx.look_at = blocking;
@@ -239,6 +244,9 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   ctx.governor_t = t;
   if (!m.monitored || !ctx.MapKeepsUnknown() || prev < 0 || t <= prev) return 1.0;
   const double dt = NsToSeconds(t - prev);
+  // Time held counts only while the camera measures (it maps what holds the
+  // flight): a hold through an odometry drop-out or a blackout waits.
+  const double held_dt = ctx.vision_measuring ? dt : 0.0;
   // A let-go covers the segment it was made on: a turn on the spot on a later
   // one sweeps other space and is held as before.
   if (!ctx.governor_released || ctx.TrajectorySegment(t) != ctx.governor_release_segment) {
@@ -248,7 +256,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
             Xyz(*hit));
       }
       ctx.micro_t0 += SecondsToNs(dt);
-      ctx.governor_stall_s += dt;
+      ctx.governor_stall_s += held_dt;
       // A turn let go is on the segment the hold found it on (the clock the
       // hold has just set back may read the one before).
       if (HeldByUnknown(ctx, t, *hit, true)) ctx.governor_release_segment = ctx.knot_turn_segment;
@@ -300,7 +308,7 @@ double Govern(SupervisorContext& ctx, SimTimeNs t) {
   }
   const double rate = v_allow / v;
   ctx.micro_t0 += SecondsToNs(dt * (1.0 - rate));
-  ctx.governor_stall_s = (rate < 1e-3 && v_free <= v_clear) ? ctx.governor_stall_s + dt : 0.0;
+  ctx.governor_stall_s = (rate < 1e-3 && v_free <= v_clear) ? ctx.governor_stall_s + held_dt : 0.0;
   HeldByUnknown(ctx, t, blocking);
   return rate;
 }

@@ -302,6 +302,8 @@ void PlanSupervisor::SetPoseDegraded(SimTimeNs t, bool reported) {
   d.UpdatePoseHealth(t);
 }
 
+void PlanSupervisor::SetVisionMeasuring(bool measuring) { impl_->ctx.vision_measuring = measuring; }
+
 bool PlanSupervisor::pose_degraded() const { return impl_->pose_degraded; }
 
 std::optional<MacroResult> PlanSupervisor::Step(SimTimeNs t) { return impl_->Step(t); }

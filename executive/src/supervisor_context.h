@@ -89,6 +89,11 @@ struct SupervisorContext {
   // point in unknown space that held it lay).
   SimTimeNs governor_t = -1;
   double governor_stall_s = 0.0;
+  // Whether the last camera frame was a visual measurement of the pose (not
+  // a frame the odometry lost, or one of a camera blackout). While it is
+  // not, the map takes in nothing: a hold before unknown space does not
+  // count towards its look or let-go (PlanSupervisor::SetVisionMeasuring).
+  bool vision_measuring = true;
   bool governor_released = false;
   // A let-go releases the bound for unknown space the camera has not seen
   // only (SeenInRecentViews: the space no look or step back maps from

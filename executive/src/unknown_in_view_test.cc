@@ -188,5 +188,29 @@ TEST(UnknownInView, ALetGoOutOfViewStillHoldsBeforeUnknownSpaceInView) {
   EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
 }
 
+// While the camera measures nothing (an odometry drop-out, a blackout: the
+// pose carried by the IMU), a flight held before unknown space neither looks
+// nor lets go: the map takes in nothing, so a let-go would fly blind. Once
+// the camera measures again the hold runs its usual course: the strip beside
+// the start is let go and the flight arrives.
+TEST(UnknownInView, AHoldWaitsForTheCameraInsteadOfLettingGoBlind) {
+  Flight f(true, {1, 2, 1}, {6, 2, 1});
+  Fill(&f.grid, {0.75, 0.05, 0.05}, {7.95, 3.95, 2.95}, mapping::CellState::kFree);
+  Fill(&f.grid, {1.35, 2.35, 0.95}, {1.75, 2.35, 1.05}, mapping::CellState::kUnknown);
+  const Eigen::Vector3d start = f.p();
+  f.Start();
+  f.ps->SetVisionMeasuring(false);
+  // Five times the let-go's 1.5 s hold.
+  f.Run(SecondsToNs(7.5));
+  EXPECT_EQ(f.Count("unknown_stall"), 0);
+  EXPECT_EQ(f.Count("unknown_ahead"), 0) << "no look while the camera is blind";
+  EXPECT_LT((f.p() - start).norm(), 0.05) << "held before the strip";
+  f.ps->SetVisionMeasuring(true);
+  f.Run(SecondsToNs(200));
+  EXPECT_GE(f.Count("unknown_stall"), 1);
+  ASSERT_TRUE(f.result.has_value());
+  EXPECT_EQ(f.result->status, MacroStatus::kSucceeded) << f.result->message;
+}
+
 }  // namespace
 }  // namespace asv::executive

@@ -9,6 +9,10 @@ namespace asv::vision {
 using internal::Clock;
 using internal::MsSince;
 
+bool IsVoFailure(PoseStatus s) {
+  return s == PoseStatus::kReinitialised || s == PoseStatus::kLost || s == PoseStatus::kRejected;
+}
+
 const char* ToString(PoseStatus s) {
   switch (s) {
     case PoseStatus::kInitialised: return "initialised";

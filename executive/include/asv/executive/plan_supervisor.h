@@ -180,19 +180,27 @@ class PlanSupervisor {
   void SetSpeedLimits(double vmin, double vmax);
   // Path monitor: call after every map update.
   void OnMapUpdated(SimTimeNs t);
-  // The pose estimate's health, at every perception frame (degraded: VO lost
-  // or re-initialised, the pose is a hold, not a measurement). On the change
-  // to degraded the vehicle brakes (its brake controller) and then hovers
-  // where it stopped, on the last good estimate, and the running micro-action
-  // is suspended (paper sec. 1.2-1.3: the map and the plan are only as good as
-  // the pose they are built on; nothing is flown on a pose that is not
-  // measured). On the change back the micro-action resumes from where the
+  // The pose estimate's health, at every perception frame (degraded: the
+  // pose may not drive the controller: VO lost or re-initialised and no
+  // inertial propagation good enough carries it, so the pose is a hold, not
+  // a measurement). On the change to degraded the vehicle brakes (its brake
+  // controller) and then hovers where it stopped, on the last good estimate,
+  // and the running micro-action is suspended (paper sec. 1.2-1.3: the map and
+  // the plan are only as good as the pose they are built on; nothing is flown
+  // on a pose that is neither measured nor carried by the IMU within its
+  // bound). On the change back the micro-action resumes from where the
   // vehicle is: a monitored flight to a goal is planned again on the current
   // map (a replanning episode), another trajectory flies its remaining
   // waypoints. Contact primitives and teleoperation are left running. Events:
   // pose_degraded, pose_recovered (with the reaction). The changes pass the
   // options' hysteresis (dwell times) first.
   void SetPoseDegraded(SimTimeNs t, bool degraded);
+  // Whether the last camera frame measured the pose (false: the odometry lost
+  // it or the camera was blacked out, whether or not an inertial propagation
+  // still carries the pose). While false, a flight held before unknown space
+  // neither looks nor lets go: the map takes in nothing, so the hold waits
+  // for the camera. Default true (the oracle, or no camera).
+  void SetVisionMeasuring(bool measuring);
   bool pose_degraded() const;
   // One control tick: sends the reference; returns the result of the running
   // macro-action when it ends.

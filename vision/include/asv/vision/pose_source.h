@@ -71,6 +71,9 @@ enum class PoseStatus {
   kMocap,          // motion capture
 };
 const char* ToString(PoseStatus s);
+// A frame the VO did not measure (re-initialised, lost or rejected): a VO
+// failure in metrics.json, frames.csv and report.json.
+bool IsVoFailure(PoseStatus s);
 
 // Per-frame output (what mapping and the executive consume).
 struct PoseEstimate {
