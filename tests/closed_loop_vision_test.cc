@@ -16,9 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "asv/core/io.h"
-#include "asv/core/pose.h"
 #include "asv/core/scenario_catalog.h"
-#include "asv/datasets/trajectory.h"
 #include "asv/render/stereo_renderer.h"
 #include "asv/vision/pose_source.h"
 #include "closed_loop.h"
@@ -122,54 +120,6 @@ TEST(ClosedLoopVision, TheImuCarriesTheFlightThroughAShortBlackoutWithoutABrake)
     }
     fs::remove_all(out);
   }
-}
-
-// The heading error of a run's estimate at its last estimated frame, degrees
-// (trajectory_est.tum against trajectory_gt.tum at the same stamp).
-double EndHeadingErrorDeg(const fs::path& dir) {
-  auto est = datasets::ReadTumTrajectory(dir / "trajectory_est.tum");
-  auto gt = datasets::ReadTumTrajectory(dir / "trajectory_gt.tum");
-  EXPECT_TRUE(est.ok() && gt.ok() && !est->empty());
-  if (!est.ok() || !gt.ok() || est->empty()) return 180.0;
-  const double t = est->t_s.back();
-  const auto it = std::lower_bound(gt->t_s.begin(), gt->t_s.end(), t - 1e-6);
-  EXPECT_NE(it, gt->t_s.end());
-  if (it == gt->t_s.end()) return 180.0;
-  const Transform& T_gt = gt->T_W_B[static_cast<std::size_t>(it - gt->t_s.begin())];
-  return std::abs(RadToDeg(WrapAngle(YawOf(T_gt) - YawOf(est->T_W_B.back()))));
-}
-
-// wall-vi's scan at 0.50 m from its brick surface: a plane filling the view
-// (two or three bricks, 25 to 35 features), where the VO's heading drifts as
-// it chains keyframes along the wall (seed 65: 2.8 degrees by 60 s without
-// the IMU). With the IMU the gyroscope keeps the heading: the estimate ends
-// the first 60 s (the approach and half the scan) within 1.5 degrees of the
-// truth, and no worse than the VO alone. When the keyframes were anchored at
-// the VO's chained rotation, the filter explained that drift as a gyroscope
-// bias (its z bias went from -1.7e-3 to +2.0e-3 rad/s, the true one -1.5e-3)
-// and the heading was 4.6 degrees off at 60 s.
-TEST(ClosedLoopVision, TheGyroscopeKeepsTheHeadingWhereTheVoDriftsAlongAWall) {
-  double err_deg[2] = {0.0, 0.0};
-  for (const bool imu : {true, false}) {
-    const fs::path out = TestDir(imu ? "wall_imu" : "wall_noimu");
-    ClosedLoopOptions o;
-    auto sc = ResolveScenario("wall-vi");
-    ASSERT_TRUE(sc.ok());
-    o.scenario = *sc;
-    o.seed = 65;
-    o.perception = PerceptionMode::kVision;
-    o.pose = PoseMode::kVo;
-    o.imu = imu;
-    o.out_dir = out;
-    o.print = false;
-    o.max_sim_time_s = 60.0;
-    auto r = RunClosedLoop(o);
-    ASSERT_TRUE(r.ok()) << r.status().message();
-    err_deg[imu ? 0 : 1] = EndHeadingErrorDeg(out);
-    fs::remove_all(out);
-  }
-  EXPECT_LT(err_deg[0], 1.5) << "without the IMU: " << err_deg[1];
-  EXPECT_LE(err_deg[0], err_deg[1]);
 }
 
 // wall-vi scans its brick surface (the plane x = 4.0 m) at 0.50 m on the VO

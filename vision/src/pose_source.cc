@@ -211,18 +211,10 @@ Result<PoseEstimate> VoPoseSource::Update(const PoseSourceInput& in) {
   const Transform T_W_C = T_W_B * T_B_C;
   // A new keyframe is anchored at the current estimate (after a loss: the
   // inertial propagation, or the held / extrapolated pose without IMU). Under
-  // the inertial filter a measured keyframe takes its rotation from the fused
-  // estimate and its position from the VO measurement: the gyroscope's
-  // integrated rotation is better than the VO's chained one (a VO anchor
-  // chains the VO's rotation drift, which the filter then explains as a
-  // gyroscope bias and keeps integrating through drop-outs), and the VO's
-  // translation is better than the accelerometer's double integral (a fused
-  // anchor chains the filter's position residual into the keyframes).
-  if (step.new_keyframe) {
-    T_W_Ckf_ = inertial_active_ && T_W_C_measured ? MakeTransform(Eigen::Matrix3d(T_W_C.linear()),
-                                                                  T_W_C_measured->translation())
-                                                  : T_W_C;
-  }
+  // the inertial filter a measured keyframe is anchored at its measurement
+  // instead, so the chain of keyframes stays the VO's own and the filter's
+  // residual against it is not chained into the anchors.
+  if (step.new_keyframe) T_W_Ckf_ = inertial_active_ && T_W_C_measured ? *T_W_C_measured : T_W_C;
   out.timings.filter_ms = MsSince(t_filter);
   out.T_W_B = T_W_B;
   out.covariance = inertial_active_ ? inertial_.PoseCovariance() : filter_.PoseCovariance();

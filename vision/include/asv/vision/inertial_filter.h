@@ -23,13 +23,11 @@
 // perturbation [rotation; translation] in body axes (the convention of
 // CameraMotionCovarianceToBody and PoseKalmanFilter::Update). Absolute rather
 // than keyframe-relative: VoPoseSource composes the VO motion with the world
-// pose of the keyframe (its position from the VO's own chain of keyframe
-// measurements and its rotation from this filter's estimate, which the
-// gyroscope keeps better than the VO's chain; the filter's propagation for a
-// keyframe started after a loss); the anchor's error is the accumulated
-// drift, which neither the IMU nor the VO observes, so a relative update with
-// a cloned keyframe pose would not move the estimate but only grow the
-// reported position covariance with that drift. The absolute update keeps one
+// pose of the keyframe (the VO's own chain of keyframe measurements, or the
+// filter's propagation for a keyframe started after a loss); the anchor's
+// error is the VO's accumulated drift, which neither the IMU nor the VO
+// observes, so a relative update with a cloned keyframe pose would not move
+// the estimate but only grow the reported position covariance with that drift. The absolute update keeps one
 // measurement model for the inertial and the constant-velocity filters, and
 // the 15-dim state (no clone). Consequence: the covariance is the uncertainty
 // relative to the keyframe chain, not the absolute drift.
