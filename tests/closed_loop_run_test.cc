@@ -18,6 +18,7 @@
 #include "asv/core/scenario_catalog.h"
 #include "asv/executive/command_script.h"
 #include "closed_loop.h"
+#include "run_events.h"
 
 namespace asv::app {
 namespace {
@@ -36,13 +37,7 @@ nlohmann::json ReadJson(const fs::path& p) {
   return text.ok() ? nlohmann::json::parse(*text) : nlohmann::json();
 }
 
-std::vector<nlohmann::json> ReadEvents(const fs::path& p) {
-  std::vector<nlohmann::json> out;
-  std::ifstream in(p);
-  std::string line;
-  while (std::getline(in, line)) out.push_back(nlohmann::json::parse(line));
-  return out;
-}
+using test_events::ReadEvents;
 
 int CountType(const std::vector<nlohmann::json>& ev, const std::string& type) {
   int n = 0;

@@ -6,11 +6,9 @@
 // It also checks the closed loop's VO configuration at wall-vi's scan standoff.
 #include <unistd.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
-#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -20,6 +18,7 @@
 #include "asv/render/stereo_renderer.h"
 #include "asv/vision/pose_source.h"
 #include "closed_loop.h"
+#include "run_events.h"
 
 namespace asv::app {
 namespace {
@@ -32,16 +31,22 @@ fs::path TestDir(const std::string& name) {
   return d;
 }
 
-ClosedLoopResult RunVision(const fs::path& out) {
+// indoor-test1 seed 2 with --perception vision --pose vo into `out`, quiet.
+ClosedLoopOptions VisionOptions(const fs::path& out) {
   ClosedLoopOptions o;
   auto sc = ResolveScenario("indoor-test1");
   EXPECT_TRUE(sc.ok()) << sc.status().message();
-  o.scenario = *sc;
+  if (sc.ok()) o.scenario = *sc;
   o.seed = 2;
   o.perception = PerceptionMode::kVision;
   o.pose = PoseMode::kVo;
   o.out_dir = out;
   o.print = false;
+  return o;
+}
+
+ClosedLoopResult RunVision(const fs::path& out) {
+  ClosedLoopOptions o = VisionOptions(out);
   // 3 s (45 camera frames, a few seconds of wall clock): the turn to face the
   // first segment, with VO, the mapping cloud and map insertion on every frame.
   o.max_sim_time_s = 3.0;
@@ -69,22 +74,6 @@ TEST(ClosedLoopVision, SameSeedGivesIdenticalTrajectoriesMapAndReport) {
   fs::remove_all(b);
 }
 
-// Events of one type in a run's events.jsonl, as parsed objects.
-std::vector<nlohmann::json> EventsOf(const fs::path& dir, const std::string& type) {
-  std::vector<nlohmann::json> out;
-  auto text = ReadFile(dir / "events.jsonl");
-  EXPECT_TRUE(text.ok());
-  if (!text.ok()) return out;
-  std::size_t at = 0;
-  while (at < text->size()) {
-    const std::size_t end = std::min(text->find('\n', at), text->size());
-    auto e = nlohmann::json::parse(text->substr(at, end - at), nullptr, false);
-    if (!e.is_discarded() && e.value("type", "") == type) out.push_back(e);
-    at = end + 1;
-  }
-  return out;
-}
-
 // A 1 s camera blackout in flight (indoor-test1 seed 2, from 8 s): with the
 // IMU the inertial propagation carries the pose through it (position sigma
 // below VoPoseSourceOptions::max_inertial_position_sigma_m, 0.05 m), so the
@@ -94,22 +83,15 @@ std::vector<nlohmann::json> EventsOf(const fs::path& dir, const std::string& typ
 TEST(ClosedLoopVision, TheImuCarriesTheFlightThroughAShortBlackoutWithoutABrake) {
   for (const bool imu : {true, false}) {
     const fs::path out = TestDir(imu ? "blackout_imu" : "blackout_noimu");
-    ClosedLoopOptions o;
-    auto sc = ResolveScenario("indoor-test1");
-    ASSERT_TRUE(sc.ok());
-    o.scenario = *sc;
-    o.seed = 2;
-    o.perception = PerceptionMode::kVision;
-    o.pose = PoseMode::kVo;
+    ClosedLoopOptions o = VisionOptions(out);
     o.imu = imu;
-    o.out_dir = out;
-    o.print = false;
     o.faults.push_back(sim::SensorFault{sim::SensorFaultKind::kCameraBlackout, 8.0, 1.0});
     o.max_sim_time_s = 10.0;
     auto r = RunClosedLoop(o);
     ASSERT_TRUE(r.ok()) << r.status().message();
-    const auto degraded = EventsOf(out, "pose_degraded");
-    const auto ended = EventsOf(out, "fault_end");
+    const auto events = test_events::ReadEvents(out / "events.jsonl");
+    const auto degraded = test_events::EventsOfType(events, "pose_degraded");
+    const auto ended = test_events::EventsOfType(events, "fault_end");
     ASSERT_EQ(ended.size(), 1u);
     if (imu) {
       EXPECT_TRUE(degraded.empty()) << degraded.front().dump();
