@@ -37,6 +37,12 @@ endforeach()
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_inc})
 endif()
 
+# The campaign incident report (scripts/campaign-incidents.py) on a campaign
+# folder the test writes: one incident per object, with the let-go before it.
+add_test(NAME CampaignIncidents
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test-campaign-incidents.sh)
+set_tests_properties(CampaignIncidents PROPERTIES LABELS "unit" TIMEOUT ${ASV_TIMEOUT_UNIT})
+
 # GNU parallel as a campaign's engine (scripts/sweep/test-parallel.sh): 3 shards
 # merged equal the unsharded sweep; a killed shard's rerun redoes only its
 # unfinished runs. Skipped (77) where GNU parallel is not installed.
