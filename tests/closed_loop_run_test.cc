@@ -153,22 +153,25 @@ INSTANTIATE_TEST_SUITE_P(Policy, ClosedLoopPopup,
                                            PopupCase{"indoor-popup-replan", "replan"}),
                          [](const auto& info) { return std::string(info.param.reaction); });
 
-TEST(ClosedLoopRun, TargetInsideAnObstacleFailsWithAClearStatusAndAReport) {
+// An unreachable goal is bad input: refused before the flight, with a message
+// naming the scenario and the object, and nothing written.
+TEST(ClosedLoopRun, TargetInsideAnObstacleIsBadInputNamingTheObjectWithNoOutput) {
   auto sc = ResolveScenario("indoor-test1");
   ASSERT_TRUE(sc.ok());
   sc->mission.target.p = Eigen::Vector3d(1.5, 1.2, 0.5);  // inside crate_a
   ClosedLoopOptions o;
   o.scenario = *sc;
+  o.scenario_source = "indoor-test1";
   o.out_dir = TestDir("inside");
   o.print = false;
   o.max_sim_time_s = 60;
   auto r = RunClosedLoop(o);
-  ASSERT_TRUE(r.ok());
-  EXPECT_EQ(r->status, MissionStatus::kFailed);
-  EXPECT_NE(r->message.find("inside object 'crate_a'"), std::string::npos) << r->message;
-  nlohmann::json rep = ReadJson(o.out_dir / "report.json");
-  EXPECT_EQ(rep["success"], false);
-  fs::remove_all(o.out_dir);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidInput);
+  EXPECT_NE(r.status().message().find("indoor-test1: target (1.50, 1.20, 0.50) is inside object 'crate_a'"),
+            std::string::npos)
+      << r.status().message();
+  EXPECT_FALSE(fs::exists(o.out_dir));
 }
 
 TEST(ClosedLoopRun, MalformedCommandsFileIsBadInputNamingFileAndLineWithNoOutput) {

@@ -188,6 +188,23 @@ TEST(HostileCli, ScenarioFilesWithDuplicateKeysOrImpossibleValuesNameFileAndLine
   ExpectRefused(box, "plan dup.yaml --from 0.4,0.4,0.5,0 --to 3.8,3.5,0.5,90", {"dup.yaml:6"});
 }
 
+// A mission no flight can fly, whatever the map shows: a start whose hull is
+// inside an object, a target outside the bounds, inside an object, or nearer a
+// surface than the hull's bounding sphere. Refused before the flight, with the
+// oracle and with vision alike.
+TEST(HostileCli, ImpossibleStartsAndUnreachableTargetsAreRefusedNamingFileAndObject) {
+  Sandbox box("target");
+  box.Write("outside.yaml", EditedScenario("target: [3.80, 3.50, 0.50, 90]", "target: [5.00, 3.50, 0.50, 90]"));
+  box.Write("inside.yaml", EditedScenario("target: [3.80, 3.50, 0.50, 90]", "target: [1.90, 1.70, 0.50, 90]"));
+  box.Write("near.yaml", EditedScenario("target: [3.80, 3.50, 0.50, 90]", "target: [2.90, 3.30, 1.50, 90]"));
+  ExpectRefused(box, "run outside.yaml --out r --perception oracle", {"outside.yaml", "outside the scenario bounds"});
+  ExpectRefused(box, "run inside.yaml --out r", {"inside.yaml", "inside object 'crate'"});
+  ExpectRefused(box, "run near.yaml --out r", {"near.yaml", "too close to object 'column'"});
+  box.Write("start-in.yaml", EditedScenario("start: [0.40, 0.40, 0.50, 0]", "start: [1.90, 1.70, 0.50, 0]"));
+  box.Write("start-hull.yaml", EditedScenario("start: [0.40, 0.40, 0.50, 0]", "start: [0.80, 2.80, 0.50, 0]"));
+  ExpectRefused(box, "run start-in.yaml --out r", {"start-in.yaml", "inside object 'crate'"});
+  ExpectRefused(box, "run start-hull.yaml --out r --perception oracle", {"start-hull.yaml", "inside object 'cabinet'"});
+}
 TEST(HostileCli, AMissingClosingQuoteIsNamedAtTheLineWhereTheStringOpens) {
   Sandbox box("quote");
   // To the end of the file (yaml-cpp reads the rest as one string), single and

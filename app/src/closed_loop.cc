@@ -26,6 +26,7 @@
 #include "closed_loop_console.h"
 #include "closed_loop_perception.h"
 #include "closed_loop_report.h"
+#include "mission_check.h"
 
 namespace asv::app {
 
@@ -107,27 +108,6 @@ executive::Goal MissionGoal(const Scenario& sc) {
   return g;
 }
 
-// Pre-flight check of the mission's target: a target outside the bounds, or
-// inside or too close to an object, named; empty when fine. The run still
-// happens (the planner refuses it and the report says what did happen).
-std::string TargetProblem(const Scenario& sc) {
-  if (sc.mission.task != TaskKind::kInspect && sc.mission.task != TaskKind::kGoTo) return {};
-  std::string problem;
-  const Eigen::Vector3d tp = sc.mission.target.p;
-  if (!sc.bounds.Contains(tp)) {
-    problem = fmt::format("target ({:.2f}, {:.2f}, {:.2f}) is outside the scenario bounds", tp.x(), tp.y(), tp.z());
-  }
-  for (const auto& obj : sc.objects) {
-    const double d = obj.shape.SignedDistance(tp);
-    if (d < kVehicleRadiusM) {
-      return fmt::format("target ({:.2f}, {:.2f}, {:.2f}) is {} object '{}' ({:.2f} m from its surface; the "
-                         "vehicle needs {:.2f} m)",
-                         tp.x(), tp.y(), tp.z(), d < 0 ? "inside" : "too close to", obj.name, d, kVehicleRadiusM);
-    }
-  }
-  return problem;
-}
-
 }  // namespace
 
 mapping::VoxelGridOptions ClosedLoopMapOptions(const ClosedLoopOptions& o) {
@@ -194,7 +174,6 @@ class ClosedLoop {
   StagedDirectory staged_;
   Clock::time_point wall0_ = Clock::now();
   EventLog log_;
-  std::string target_problem_;
   mapping::VoxelGrid grid_;
   std::unique_ptr<sim::World> world_;
   std::unique_ptr<EstimatedVehicle> est_vehicle_;
@@ -229,8 +208,6 @@ class ClosedLoop {
 
 Status ClosedLoop::Init() {
   ASV_RETURN_IF_ERROR(events_.Open(staged_.path() / "events.jsonl"));
-  target_problem_ = TargetProblem(sc_);
-  if (!target_problem_.empty()) log_.Emit(0, "target_check").Add("problem", target_problem_);
 
   sim::WorldOptions wopt;
   wopt.vehicle.disturbances.seed = DeriveSeed(o_.seed, "sim");
@@ -499,11 +476,9 @@ Result<ClosedLoopResult> ClosedLoop::Finish(SimTimeNs t, SimTimeNs t_end) {
   rec.vo_ms = vo_ms_;
   rec.vo_failures = vo_failures_;
   rec.pose_status_counts = pose_status_counts_;
-  rec.success = achieved_ && rec.collisions == 0 && target_problem_.empty();
+  rec.success = achieved_ && rec.collisions == 0;
   if (rec.success) {
     rec.status = "success";
-  } else if (!target_problem_.empty()) {
-    rec.status = "failed: " + target_problem_;
   } else if (rec.collisions > 0 && achieved_) {
     rec.status = fmt::format("failed: {} collision(s)", rec.collisions);
   } else {
@@ -552,7 +527,12 @@ Status ClosedLoopOptions::Validate() const {
   for (const sim::SensorFault& f : faults) {
     if (Status s = f.Validate(); !s.ok()) return Status::InvalidInput("--fault: " + s.message());
   }
-  return scenario.Validate();
+  ASV_RETURN_IF_ERROR(scenario.Validate());
+  if (const std::string problem = MissionProblem(scenario); !problem.empty()) {
+    return Status::InvalidInput(
+        fmt::format("{}: {}", scenario_source.empty() ? "scenario '" + scenario.name + "'" : scenario_source, problem));
+  }
+  return Status::Ok();
 }
 
 vision::VoPoseSourceOptions ClosedLoopVoOptions(const Scenario& sc, const StereoRig& rig,

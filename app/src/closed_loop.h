@@ -51,6 +51,9 @@ inline constexpr double kMaxSimTimeS = 6 * 3600.0;
 
 struct ClosedLoopOptions {
   Scenario scenario;
+  // Where the scenario came from (its file, or its catalogue name): named in
+  // Validate()'s messages about it.
+  std::string scenario_source;
   std::uint64_t seed = 1;
   PerceptionMode perception = PerceptionMode::kOracle;
   PoseMode pose = PoseMode::kMocap;  // kVo needs kVision

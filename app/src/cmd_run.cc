@@ -69,6 +69,7 @@ void AddRunCommand(CLI::App& root, CommandTable& table) {
     if (!sc.ok()) return ReportStatus("run", sc.status());
     ClosedLoopOptions o;
     o.scenario = *sc;
+    o.scenario_source = args->scenario;
     o.seed = args->seed;
     auto perception = ParsePerceptionMode(args->perception);
     if (!perception.ok()) return ReportStatus("run", perception.status());
