@@ -247,6 +247,12 @@ Status ClosedLoop::PerceptionTick(SimTimeNs t, const VehicleState& truth) {
   if (!f.ok()) return f.status();
   if (f->captured) captured_.push_back(std::move(*f->captured));
   if (f->gt) traj_gt_.Add(f->gt->first, f->gt->second);
+  if (f->lone_cubes_discarded > 0) {
+    log_.Emit(t, "lone_cubes_discarded")
+        .Add("cubes", static_cast<int>(f->lone_cubes_discarded))
+        .Add("near", fmt::format("{:.2f},{:.2f},{:.2f}", sc_.mission.target.p.x(), sc_.mission.target.p.y(),
+                                 sc_.mission.target.p.z()));
+  }
   if (f->est) {
     const vision::PoseEstimate& e = *f->est;
     if (f->steer) est_vehicle_->SetEstimate(e.T_W_B, f->T_W_B_true_of_est);

@@ -11,6 +11,7 @@
 #include "asv/core/random.h"
 #include "asv/core/vehicle_body.h"
 #include "asv/mapping/body_clearing.h"
+#include "asv/mapping/lone_cubes.h"
 #include "asv/mapping/voxel_grid.h"
 #include "asv/render/stereo_renderer.h"
 #include "asv/sim/oracle_perception.h"
@@ -59,6 +60,7 @@ struct PerceptionStage::Impl {
   std::optional<vision::PoseSourceInput> prev_frame;
   std::int64_t vision_frame = 0;  // frames the vision worker processed (worker only)
   double worker_s = 0.0;          // written by the worker, read after get()
+  std::size_t lone_discarded = 0;  // written by the worker, read after get()
 };
 
 PerceptionStage::PerceptionStage(const ClosedLoopOptions& options, mapping::VoxelGrid* grid)
@@ -120,6 +122,7 @@ Result<PerceptionFrame> PerceptionStage::Frame(SimTimeNs t, const Transform& T_W
 Result<vision::PoseEstimate> PerceptionStage::VisionWork(const vision::PoseSourceInput& frame, double odometer) {
   Impl& m = *impl_;
   const auto w0 = Clock::now();
+  m.lone_discarded = 0;
   // The mapping cloud at every kCloudEveryFrames-th frame: a cube counts a
   // new inlier (or loses one to a ray) only from a camera position 5 cm
   // from the last one it counted (the grid's hover guard), and at the
@@ -158,6 +161,10 @@ Result<vision::PoseEstimate> PerceptionStage::VisionWork(const vision::PoseSourc
     if (grid_->options().initial_state == mapping::CellState::kUnknown) {
       mapping::ClearUnknownInBox(grid_, r->T_W_B, VehicleBodySize(), kBodyClearInsetM);
     }
+    const MissionSpec& mission = options_.scenario.mission;
+    if (mission.task == TaskKind::kInspect || mission.task == TaskKind::kGoTo) {
+      m.lone_discarded = mapping::DiscardLoneObstacles(grid_, mission.target.p, kTargetLoneCubeRadiusM);
+    }
   }
   ++m.vision_frame;
   m.worker_s = Seconds(w0, Clock::now());
@@ -181,6 +188,7 @@ Result<PerceptionFrame> PerceptionStage::VisionFrame(vision::PoseSourceInput in,
     est = worker.get();
     timings_.wait += Seconds(r1, Clock::now());
     timings_.worker += m.worker_s;
+    out.lone_cubes_discarded = m.lone_discarded;
   }
   if (!img.ok()) return img.status();
   if (black) {

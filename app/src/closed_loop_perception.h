@@ -14,7 +14,9 @@
 //   in on the spot (kStartTurnRadiusM, kStartTurnHalfHeightM: the operator
 //   launches it where nothing lies within 0.50 m horizontally and 0.20 m
 //   vertically of its centre), and at every measured pose the body's box
-//   less kBodyClearInsetM.
+//   less kBodyClearInsetM. Near an Inspect or GoTo target, lone obstacle cubes
+//   (a stereo mismatch in observed-free space, mapping/lone_cubes.h) are
+//   discarded after every insertion (kTargetLoneCubeRadiusM).
 // - Oracle (`--perception oracle`): the mocap pose of the current frame; the
 //   scenario's true geometry within the visibility horizon is set in the map
 //   in batches of travel (sim/oracle_perception.h).
@@ -48,6 +50,13 @@ inline constexpr double kStartTurnHalfHeightM = 0.15;
 // The body's box at a measured pose is cleared less this on each side (the
 // estimate's error, about 1-2 cm in the closed loop).
 inline constexpr double kBodyClearInsetM = 0.02;
+// Around an Inspect or GoTo target, lone obstacle cubes (mapping/lone_cubes.h)
+// whose centre lies within this are discarded after every insertion: the
+// operator's target keeps the hull's bounding sphere (kVehicleRadiusM) off
+// every surface (a closer one is refused before the flight), and a cube whose
+// box comes within the planner's goal clearance (0.369 m) has its centre
+// within that plus half a cube's diagonal (0.087 m).
+inline constexpr double kTargetLoneCubeRadiusM = 0.46;
 
 // What one camera tick produced.
 struct PerceptionFrame {
@@ -62,6 +71,9 @@ struct PerceptionFrame {
   // The ground-truth trajectory's sample of this tick (vision: the previous frame).
   std::optional<std::pair<double, Transform>> gt;
   std::optional<CapturedFrame> captured;  // when asked to capture
+  // Lone obstacle cubes near the mission's target discarded after this
+  // frame's insertion (vision; mapping/lone_cubes.h).
+  std::size_t lone_cubes_discarded = 0;
 };
 
 // Wall-clock seconds of the stage (report.json stage_wall_s).
