@@ -204,6 +204,9 @@ TEST(HostileCli, ImpossibleStartsAndUnreachableTargetsAreRefusedNamingFileAndObj
   box.Write("start-hull.yaml", EditedScenario("start: [0.40, 0.40, 0.50, 0]", "start: [0.80, 2.80, 0.50, 0]"));
   ExpectRefused(box, "run start-in.yaml --out r", {"start-in.yaml", "inside object 'crate'"});
   ExpectRefused(box, "run start-hull.yaml --out r --perception oracle", {"start-hull.yaml", "inside object 'cabinet'"});
+  // A campaign naming one is refused as a whole before any run.
+  box.Write("c.yaml", "scenarios: [indoor-test2, inside.yaml]\nseeds: 1\nperception: oracle\npose: mocap\n");
+  ExpectRefused(box, "sweep c.yaml --out s", {"inside.yaml", "inside object 'crate'"});
 }
 TEST(HostileCli, AMissingClosingQuoteIsNamedAtTheLineWhereTheStringOpens) {
   Sandbox box("quote");

@@ -14,6 +14,7 @@
 #include "asv/sim/sensor_faults.h"
 #include "closed_loop.h"
 #include "json_text.h"
+#include "mission_check.h"
 
 namespace asv::app {
 
@@ -90,6 +91,9 @@ Status AddScenarioRuns(const std::string& text, const fs::path& base_dir, const 
   const std::string arg = ScenarioArgument(text, base_dir);
   auto sc = ResolveScenario(arg);
   if (!sc.ok()) return Status::InvalidInput("scenarios: " + sc.status().message());
+  if (const std::string problem = MissionProblem(*sc); !problem.empty()) {
+    return Status::InvalidInput(fmt::format("scenarios: {}: {}", arg, problem));
+  }
   ClosedLoopOptions o;
   o.scenario = *sc;
   o.max_sim_time_s = ro.max_time_s.value_or(0.0);
