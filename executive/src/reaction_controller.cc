@@ -297,7 +297,10 @@ std::optional<QueueEdit> ReactionController::TryEscape(SimTimeNs t, const PathEv
   c.map.Refresh();
   planning::EscapeOptions eo;
   eo.seed = DeriveSeed(c.opt.seed, fmt::format("escape{}", c.query++));
-  eo.plan_timeout_s = c.opt.plan_timeout_s;  // one seeded solve; ends long before on this machine
+  // As many seeded solves as a plan's: each ends when it finds a path, so the
+  // escape's path does not depend on the machine's speed (the timeout is a bound).
+  eo.plan_timeout_s = c.opt.plan_timeout_s;
+  eo.plan_max_solves = c.opt.plan_max_solves;
   // In a map that keeps unknown space a target in unknown space may lie
   // beside an object the camera has not seen: targets in cubes the camera's
   // rays crossed (observed free) come first.

@@ -269,6 +269,7 @@ Result<EscapeResult> Escape(RrtSolver& solver, const ValidityChecker& checker,
   }
   RefineOptions ro;
   ro.seed = DeriveSeed(options.seed, "escape");
+  ro.max_solves = options.plan_max_solves;
   for (const Candidate& c : cands) {
     Waypoint start{q_c, yaw_c_rad}, target{c.p, yaw_c_rad};
     RefineResult r = RefineRrt(solver, checker, cost, start, target,

@@ -221,6 +221,39 @@ TEST(Escape, PreferredTargetsComeFirst) {
   EXPECT_TRUE(e2->target.p.isApprox(e0->target.p));
 }
 
+// A vehicle in a closed room whose one doorway opens on a passage behind a
+// baffle: no straight escape is valid (the room and the passage are too
+// narrow for a target's margin, the ceiling too low to rise 1 m), so the
+// escape is planned. One seeded solve ends when it
+// finds a path: the budget does not change the path, as a machine's speed or
+// load would when the refinement restarts until its timeout.
+TEST(Escape, APlannedEscapeDoesNotDependOnTheTimeBudget) {
+  BoxWorld world(Box(0, 0, 0, 10, 10, 3));
+  world.AddBox(V(4.0, 4.0, 0), V(4.2, 6.0, 3));  // west wall
+  world.AddBox(V(5.8, 4.0, 0), V(6.0, 6.0, 3));  // east wall
+  world.AddBox(V(4.0, 4.0, 0), V(6.0, 4.2, 3));  // south wall
+  world.AddBox(V(5.1, 5.8, 0), V(6.0, 6.0, 3));  // north wall, doorway x 4.2-5.1
+  world.AddBox(V(3.4, 6.9, 0), V(5.8, 7.1, 3));  // the baffle beyond it
+  ClearanceValidityChecker checker(&world, world.Bounds(), ValidityOptions{});
+  CostOptions co;
+  co.required_clearance_m = checker.required_clearance();
+  CostModel cost(&world, co);
+  auto solver = MakeRrtConnectSolver(&checker);
+  const V q_c(5.0, 5.0, 1.5), q_obs(5.5, 5.0, 1.5);
+  EscapeOptions fast;
+  fast.plan_timeout_s = 0.5;
+  EscapeOptions slow = fast;
+  slow.plan_timeout_s = 3.0;
+  auto a = Escape(*solver, checker, cost, q_c, 0.0, q_obs, fast);
+  auto b = Escape(*solver, checker, cost, q_c, 0.0, q_obs, slow);
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  EXPECT_FALSE(a->straight);
+  ASSERT_EQ(a->path.size(), b->path.size());
+  for (std::size_t i = 0; i < a->path.size(); ++i) EXPECT_TRUE(a->path[i].p.isApprox(b->path[i].p)) << i;
+  for (std::size_t i = 0; i + 1 < a->path.size(); ++i) EXPECT_TRUE(checker.MotionValid(a->path[i].p, a->path[i + 1].p));
+}
+
 // Admissibility is a hard filter: with only targets right of y = 4 admissible
 // every escape goes there; with a path predicate that refuses every path, or
 // no admissible target, the escape fails (the caller brakes) instead of

@@ -156,7 +156,14 @@ struct EscapeOptions {
   // ...and a free margin beyond the required clearance at the target (m).
   double target_margin_m = 0.2;
   std::uint64_t seed = 7;
-  double plan_timeout_s = 0.02;  // for a path when no straight escape is valid
+  // For a path when no straight escape is valid: Refine_RRT per candidate with
+  // at most plan_max_solves solves (seeded from `seed`), within plan_timeout_s
+  // of wall-clock. A solve that finds a path ends there, so with a solve limit
+  // the path does not depend on the machine's speed; without one (<= 0) the
+  // refinement restarts until the timeout, and a faster or idler machine
+  // returns another path.
+  double plan_timeout_s = 0.02;
+  int plan_max_solves = 3;
   // When set, candidate targets for which it is true come first, whatever
   // their score: e.g. targets in cubes observed free, so that a map that keeps
   // unknown space retreats into space the camera has seen.
