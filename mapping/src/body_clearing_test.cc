@@ -4,14 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include "unknown_grid_test_util.h"
+
 namespace asv::mapping {
 namespace {
 
-VoxelGrid UnknownGrid() {
-  VoxelGridOptions o;
-  o.initial_state = CellState::kUnknown;
-  return VoxelGrid(o);
-}
+using testing::UnknownGrid;
 
 Transform Pose(const Eigen::Vector3d& p, double yaw) {
   Transform T = Transform::Identity();

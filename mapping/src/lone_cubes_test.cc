@@ -6,14 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include "unknown_grid_test_util.h"
+
 namespace asv::mapping {
 namespace {
 
-VoxelGrid UnknownGrid() {
-  VoxelGridOptions o;
-  o.initial_state = CellState::kUnknown;
-  return VoxelGrid(o);
-}
+using testing::UnknownGrid;
 
 // The 3 x 3 x 3 block of cubes centred on c observed free, c itself an obstacle.
 void LoneObstacleAt(VoxelGrid* g, const Eigen::Vector3d& c) {
